@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.18)
+project(fibreperm LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=x86-64-v2 -DNDEBUG")
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
+pkg_check_modules(HDF5MPI REQUIRED IMPORTED_TARGET hdf5-openmpi)
+find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# One interface target that every fibreperm library links: PETSc + MPI + Eigen.
+add_library(fibreperm_deps INTERFACE)
+target_link_libraries(fibreperm_deps INTERFACE PkgConfig::PETSC PkgConfig::HDF5MPI MPI::MPI_CXX Eigen3::Eigen)
+target_include_directories(fibreperm_deps INTERFACE ${CMAKE_SOURCE_DIR}/src)
+target_compile_options(fibreperm_deps INTERFACE -Wall -Wextra -Wno-unused-parameter)
+
+include(cmake/FibrepermTesting.cmake)
+
+# Dependencies run one way: mesh <- fvm, mesh <- dem, (fvm, dem) <- couple <- app.
+add_subdirectory(src/mesh)
+add_subdirectory(src/fvm)
+if(EXISTS ${CMAKE_SOURCE_DIR}/src/dem/CMakeLists.txt)
+  add_subdirectory(src/dem)
+endif()
+add_subdirectory(src/io)
+add_subdirectory(src/app)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(benchmarks)

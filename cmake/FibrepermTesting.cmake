@@ -1,0 +1,32 @@
+# fibreperm_add_mpi_test(NAME <name> COMMAND <target-or-exe> [ARGS ...] RANKS 1 2 3 [LABELS ...] [TIMEOUT s])
+# Registers one ctest per rank count, named <name>_np<r>. Open MPI as root and
+# oversubscription are handled here so every MPI test runs the same way in CI.
+set(FIBREPERM_MPIEXEC ${MPIEXEC_EXECUTABLE})
+if(NOT FIBREPERM_MPIEXEC)
+  set(FIBREPERM_MPIEXEC mpirun)
+endif()
+function(fibreperm_add_mpi_test)
+  cmake_parse_arguments(T "" "NAME;COMMAND;TIMEOUT" "ARGS;RANKS;LABELS" ${ARGN})
+  if(NOT T_RANKS)
+    set(T_RANKS 1)
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  if(TARGET ${T_COMMAND})
+    set(exe $<TARGET_FILE:${T_COMMAND}>)
+  else()
+    set(exe ${T_COMMAND})
+  endif()
+  foreach(r ${T_RANKS})
+    set(tname ${T_NAME}_np${r})
+    add_test(NAME ${tname}
+             COMMAND ${FIBREPERM_MPIEXEC} --oversubscribe -n ${r} ${exe} ${T_ARGS}
+             WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    set_tests_properties(${tname} PROPERTIES
+      TIMEOUT ${T_TIMEOUT}
+      LABELS "${T_LABELS};np${r}"
+      PROCESSORS ${r}
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=$<TARGET_FILE:fibreperm>")
+  endforeach()
+endfunction()

@@ -1,0 +1,2 @@
+add_library(fibreperm_mesh Decomposition.cpp)
+target_link_libraries(fibreperm_mesh PUBLIC fibreperm_deps)

@@ -1,0 +1,5 @@
+add_subdirectory(fvm)
+add_subdirectory(app)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)
+  add_subdirectory(dem)
+endif()
