@@ -1,1 +1,2 @@
-# filled in by the fvm work
+add_library(fibreperm_fvm Medium.cpp StaggeredAssembler.cpp FlowSolver.cpp FlowDiagnostics.cpp BrinkmanSchur.cpp)
+target_link_libraries(fibreperm_fvm PUBLIC fibreperm_mesh)

@@ -1,0 +1,113 @@
+#include "fvm/BrinkmanSchur.h"
+#include <algorithm>
+
+namespace fvm {
+
+BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &fluid) : grid_(grid), fluid_(fluid) {
+  dm1_ = grid.createCompatible(1);
+  DMDASetInterpolationType(dm1_, DMDA_Q0); // cell-centred hierarchy for geometric MG
+  DMSetMatType(dm1_, MATAIJ);
+  DMCreateMatrix(dm1_, &L_);
+  DMCreateGlobalVector(dm1_, &diag_);
+  VecDuplicate(diag_, &tmp_);
+  KSPCreate(grid.decomposition().comm(), &inner_);
+  KSPSetOptionsPrefix(inner_, "pressure_");
+  KSPSetType(inner_, KSPPREONLY);
+  KSPSetDM(inner_, dm1_);
+  KSPSetDMActive(inner_, PETSC_FALSE);
+  PC pc;
+  KSPGetPC(inner_, &pc);
+  PCSetType(pc, PCHYPRE);
+  KSPSetFromOptions(inner_);
+}
+
+BrinkmanSchur::~BrinkmanSchur() {
+  KSPDestroy(&inner_);
+  MatDestroy(&L_);
+  VecDestroy(&diag_);
+  VecDestroy(&tmp_);
+  DMDestroy(&dm1_);
+}
+
+void BrinkmanSchur::update(Vec mediumLocal, double dt) {
+  const auto N = grid_.cells();
+  const double mu = fluid_.viscosity, rho = fluid_.density;
+  const double eps = mu / (grid_.spec().length[0] * grid_.spec().length[0]);
+  DM mdm;
+  VecGetDM(mediumLocal, &mdm);
+  const PetscScalar ****m;
+  DMDAVecGetArrayDOFRead(mdm, mediumLocal, &m);
+  auto cellVal = [&](PetscInt i, PetscInt j, PetscInt k, int comp) {
+    PetscInt c[3] = {i, j, k};
+    for (int d = 0; d < 3; ++d)
+      if (!grid_.periodic(d)) c[d] = std::min(std::max(c[d], (PetscInt)0), (PetscInt)N[d] - 1);
+    return m[c[2]][c[1]][c[0]][comp];
+  };
+  auto weight = [&](PetscInt i, PetscInt j, PetscInt k, PetscInt i2, PetscInt j2, PetscInt k2) {
+    const double n1 = cellVal(i, j, k, kN), n2 = cellVal(i2, j2, k2, kN), n = 0.5 * (n1 + n2);
+    // same face exchange coefficient as the operator (series resistance beta/n^2)
+    double b = n * n * 0.5 * (cellVal(i, j, k, kBeta) / (n1 * n1) + cellVal(i2, j2, k2, kBeta) / (n2 * n2));
+    if (dt > 0) b += rho * n / dt;
+    return n * n / (b + eps);
+  };
+  MatZeroEntries(L_);
+  PetscScalar ***dg;
+  DMDAVecGetArray(dm1_, diag_, &dg);
+  auto s = grid_.ownedStart(), c = grid_.ownedCount();
+  for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
+    for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
+      for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
+        MatStencil row{k, j, i, 0}, cols[7];
+        PetscScalar vals[7];
+        int nc = 1;
+        double diag = 0;
+        const PetscInt idx[3] = {i, j, k};
+        for (int d = 0; d < 3; ++d) {
+          const double h2 = grid_.h(d) * grid_.h(d);
+          for (int side = -1; side <= 1; side += 2) {
+            PetscInt q[3] = {i, j, k};
+            q[d] += side;
+            const bool outside = q[d] < 0 || q[d] >= N[d];
+            if (outside && !grid_.periodic(d)) {
+              if (d == 0 && side > 0) diag += 2 * weight(i, j, k, i, j, k) / h2; // outlet: p given at h/2
+              continue; // inlet, walls: no flux
+            }
+            const double w = weight(idx[0], idx[1], idx[2], q[0], q[1], q[2]) / h2;
+            diag += w;
+            cols[nc] = MatStencil{q[2], q[1], q[0], 0};
+            vals[nc++] = -w;
+          }
+        }
+        cols[0] = row;
+        vals[0] = diag;
+        MatSetValuesStencil(L_, 1, &row, nc, cols, vals, ADD_VALUES);
+        dg[k][j][i] = mu / cellVal(i, j, k, kN);
+      }
+  DMDAVecRestoreArrayDOFRead(mdm, mediumLocal, &m);
+  DMDAVecRestoreArray(dm1_, diag_, &dg);
+  MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY);
+  KSPSetOperators(inner_, L_, L_);
+}
+
+void BrinkmanSchur::attach(PC pc) {
+  PCSetType(pc, PCSHELL);
+  PCShellSetContext(pc, this);
+  PCShellSetApply(pc, apply);
+  PCShellSetName(pc, "Brinkman (Cahouet-Chabard) Schur preconditioner; inner solve -pressure_");
+}
+
+PetscErrorCode BrinkmanSchur::apply(PC pc, Vec r, Vec z) {
+  void *ctx;
+  PCShellGetContext(pc, &ctx);
+  auto *self = static_cast<BrinkmanSchur *>(ctx);
+  PetscFunctionBeginUser;
+  // r and z live on the pressure rows of the saddle point, laid out as the dof=1 DMDA.
+  PetscCall(KSPSolve(self->inner_, r, self->tmp_));
+  PetscCall(VecPointwiseMult(z, self->diag_, r));
+  PetscCall(VecAXPY(z, 1.0, self->tmp_));
+  PetscCall(VecScale(z, -1.0));
+  PetscFunctionReturn(0);
+}
+
+} // namespace fvm

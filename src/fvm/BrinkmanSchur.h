@@ -1,0 +1,38 @@
+#pragma once
+// Schur-complement preconditioner for the porous (Brinkman) saddle point,
+// after Cahouet & Chabard: with A = beta' - div(n mu grad) (beta' = beta + rho n/dt),
+//   S^-1 ~ -( mu/n I + L^-1 ),   L = -div( n^2/(beta' + eps) grad ).
+// The first term is exact in the Stokes limit, the second in the Darcy limit;
+// eps = mu/Lx^2 keeps L regular in clear fluid, where it contributes little.
+// L is a 7-point cell-centred operator on a dof=1 DMDA, so it can be solved by
+// algebraic (hypre, gamg) or geometric multigrid: options prefix -pressure_.
+#include "fvm/Medium.h"
+#include "fvm/StaggeredAssembler.h"
+#include <petscksp.h>
+
+namespace fvm {
+
+class BrinkmanSchur {
+public:
+  BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &fluid);
+  ~BrinkmanSchur();
+  BrinkmanSchur(const BrinkmanSchur &) = delete;
+  BrinkmanSchur &operator=(const BrinkmanSchur &) = delete;
+  // Rebuild L and the Stokes diagonal from the medium (dt = 0: steady).
+  void update(Vec mediumLocal, double dt);
+  // Turn a PC (the Schur block's) into this preconditioner.
+  void attach(PC pc);
+  Mat operatorL() const { return L_; }
+  KSP inner() const { return inner_; }
+
+private:
+  static PetscErrorCode apply(PC pc, Vec r, Vec z);
+  const mesh::Grid &grid_;
+  FluidProperties fluid_;
+  DM dm1_ = nullptr;
+  Mat L_ = nullptr;
+  Vec diag_ = nullptr, tmp_ = nullptr;
+  KSP inner_ = nullptr;
+};
+
+} // namespace fvm

@@ -1,0 +1,174 @@
+#include "fvm/FlowDiagnostics.h"
+#include <cmath>
+
+namespace fvm {
+
+std::vector<double> planeMeanPressure(const mesh::Grid &grid, Vec state) {
+  const auto N = grid.cells();
+  std::vector<double> sum(N[0], 0.0), out(N[0], 0.0);
+  PetscScalar ****x;
+  DMDAVecGetArrayDOFRead(grid.dm(), state, &x);
+  auto s = grid.ownedStart(), c = grid.ownedCount();
+  for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
+    for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
+      for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) sum[i] += x[k][j][i][3];
+  DMDAVecRestoreArrayDOFRead(grid.dm(), state, &x);
+  MPI_Allreduce(sum.data(), out.data(), N[0], MPI_DOUBLE, MPI_SUM, grid.decomposition().comm());
+  for (auto &v : out) v /= double(N[1]) * N[2];
+  return out;
+}
+
+double inletPressure(const std::vector<double> &m) {
+  return m.size() > 1 ? 1.5 * m[0] - 0.5 * m[1] : m[0];
+}
+
+namespace {
+// Ghosted access to the state and the medium with the same clamping rules as the operator.
+struct View {
+  const mesh::Grid &g;
+  DM mdm;
+  Vec sl = nullptr, ml = nullptr;
+  PetscScalar ****x = nullptr, ****m = nullptr;
+  View(const mesh::Grid &grid, const Medium &medium, Vec state) : g(grid), mdm(medium.dm()) {
+    DMGetLocalVector(g.dm(), &sl);
+    DMGlobalToLocal(g.dm(), state, INSERT_VALUES, sl);
+    DMGetLocalVector(mdm, &ml);
+    DMGlobalToLocal(mdm, medium.global(), INSERT_VALUES, ml);
+    DMDAVecGetArrayDOFRead(g.dm(), sl, &x);
+    DMDAVecGetArrayDOFRead(mdm, ml, &m);
+  }
+  ~View() {
+    DMDAVecRestoreArrayDOFRead(g.dm(), sl, &x);
+    DMDAVecRestoreArrayDOFRead(mdm, ml, &m);
+    DMRestoreLocalVector(g.dm(), &sl);
+    DMRestoreLocalVector(mdm, &ml);
+  }
+  double n(PetscInt i, PetscInt j, PetscInt k) const {
+    PetscInt c[3] = {i, j, k};
+    for (int d = 0; d < 3; ++d)
+      if (!g.periodic(d)) c[d] = std::min(std::max(c[d], (PetscInt)0), (PetscInt)g.cells()[d] - 1);
+    return m[c[2]][c[1]][c[0]][kN];
+  }
+  // Superficial flux density n u on the +d face of cell (i,j,k) (m/s).
+  double faceFlux(const StaggeredAssembler &a, int d, PetscInt i, PetscInt j, PetscInt k) const {
+    PetscInt c[3] = {i, j, k};
+    const PetscInt N = g.cells()[d];
+    if (d != 0 && !g.periodic(d) && (c[d] < 0 || c[d] >= N - 1)) return 0.0; // walls
+    if (d == 0 && c[0] < 0) return a.boundary().inletSuperficial(g.centre(1, j), g.centre(2, k));
+    PetscInt hi[3] = {i, j, k};
+    hi[d] += 1;
+    const double nf = 0.5 * (n(i, j, k) + n(hi[0], hi[1], hi[2]));
+    return nf * x[k][j][i][d];
+  }
+};
+} // namespace
+
+double maxDivergence(const StaggeredAssembler &asmb, const mesh::Grid &grid, const Medium &medium, Vec state) {
+  View v(grid, medium, state);
+  double worst = 0;
+  auto s = grid.ownedStart(), c = grid.ownedCount();
+  for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
+    for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
+      for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
+        double div = (v.faceFlux(asmb, 0, i, j, k) - v.faceFlux(asmb, 0, i - 1, j, k)) / grid.h(0) +
+                     (v.faceFlux(asmb, 1, i, j, k) - v.faceFlux(asmb, 1, i, j - 1, k)) / grid.h(1) +
+                     (v.faceFlux(asmb, 2, i, j, k) - v.faceFlux(asmb, 2, i, j, k - 1)) / grid.h(2);
+        div -= v.m[k][j][i][kMassSource];
+        worst = std::max(worst, std::fabs(div));
+      }
+  double out;
+  MPI_Allreduce(&worst, &out, 1, MPI_DOUBLE, MPI_MAX, grid.decomposition().comm());
+  return out;
+}
+
+std::vector<double> planeFlux(const StaggeredAssembler &asmb, const mesh::Grid &grid, const Medium &medium,
+                              Vec state) {
+  View v(grid, medium, state);
+  const auto N = grid.cells();
+  std::vector<double> sum(N[0] + 1, 0.0), out(N[0] + 1, 0.0);
+  auto s = grid.ownedStart(), c = grid.ownedCount();
+  const double area = grid.h(1) * grid.h(2);
+  for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
+    for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
+      for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
+        if (i == 0) sum[0] += area * v.faceFlux(asmb, 0, -1, j, k);
+        sum[i + 1] += area * v.faceFlux(asmb, 0, i, j, k);
+      }
+  MPI_Allreduce(sum.data(), out.data(), N[0] + 1, MPI_DOUBLE, MPI_SUM, grid.decomposition().comm());
+  return out;
+}
+
+CellFields::CellFields(const mesh::Grid &grid) {
+  dm3 = grid.createCompatible(3);
+  dm1 = grid.createCompatible(1);
+  DMCreateGlobalVector(dm3, &velocity);
+  DMCreateGlobalVector(dm1, &pressure);
+  DMCreateGlobalVector(dm1, &porosity);
+  PetscObjectSetName((PetscObject)velocity, "velocity");
+  PetscObjectSetName((PetscObject)pressure, "pressure");
+  PetscObjectSetName((PetscObject)porosity, "porosity");
+}
+
+CellFields::~CellFields() {
+  VecDestroy(&velocity);
+  VecDestroy(&pressure);
+  VecDestroy(&porosity);
+  DMDestroy(&dm3);
+  DMDestroy(&dm1);
+}
+
+void CellFields::fill(const StaggeredAssembler &asmb, const mesh::Grid &grid, const Medium &medium, Vec state) {
+  View v(grid, medium, state);
+  PetscScalar ****u, ***p, ***n;
+  DMDAVecGetArrayDOF(dm3, velocity, &u);
+  DMDAVecGetArray(dm1, pressure, &p);
+  DMDAVecGetArray(dm1, porosity, &n);
+  auto s = grid.ownedStart(), c = grid.ownedCount();
+  const auto N = grid.cells();
+  for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
+    for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
+      for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
+        const double nc = v.n(i, j, k);
+        // Interstitial velocity at the centre: mean of the two face velocities.
+        const double uw = i == 0 ? asmb.inletVelocity(j, k, nc) : v.x[k][j][i - 1][0];
+        u[k][j][i][0] = 0.5 * (uw + v.x[k][j][i][0]);
+        const double vs = (!grid.periodic(1) && j == 0) ? 0.0 : v.x[k][j - 1][i][1];
+        const double vn = (!grid.periodic(1) && j == N[1] - 1) ? 0.0 : v.x[k][j][i][1];
+        u[k][j][i][1] = 0.5 * (vs + vn);
+        const double wb = (!grid.periodic(2) && k == 0) ? 0.0 : v.x[k - 1][j][i][2];
+        const double wt = (!grid.periodic(2) && k == N[2] - 1) ? 0.0 : v.x[k][j][i][2];
+        u[k][j][i][2] = 0.5 * (wb + wt);
+        p[k][j][i] = v.x[k][j][i][3];
+        n[k][j][i] = nc;
+      }
+  DMDAVecRestoreArrayDOF(dm3, velocity, &u);
+  DMDAVecRestoreArray(dm1, pressure, &p);
+  DMDAVecRestoreArray(dm1, porosity, &n);
+}
+
+std::vector<double> gatherNatural(DM dm, Vec v, int comp) {
+  Vec nat, seq;
+  DMDACreateNaturalVector(dm, &nat);
+  DMDAGlobalToNaturalBegin(dm, v, INSERT_VALUES, nat);
+  DMDAGlobalToNaturalEnd(dm, v, INSERT_VALUES, nat);
+  VecScatter sc;
+  VecScatterCreateToZero(nat, &sc, &seq);
+  VecScatterBegin(sc, nat, seq, INSERT_VALUES, SCATTER_FORWARD);
+  VecScatterEnd(sc, nat, seq, INSERT_VALUES, SCATTER_FORWARD);
+  PetscInt dof;
+  DMDAGetInfo(dm, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &dof, nullptr, nullptr, nullptr,
+              nullptr, nullptr);
+  std::vector<double> out;
+  PetscInt n;
+  VecGetSize(seq, &n);
+  const PetscScalar *a;
+  VecGetArrayRead(seq, &a);
+  for (PetscInt i = comp; i < n; i += dof) out.push_back(a[i]);
+  VecRestoreArrayRead(seq, &a);
+  VecScatterDestroy(&sc);
+  VecDestroy(&seq);
+  VecDestroy(&nat);
+  return out;
+}
+
+} // namespace fvm

@@ -1,0 +1,80 @@
+#pragma once
+// Solves the staggered volume-averaged Navier-Stokes system, steady (Picard on
+// convection and any velocity-dependent exchange, no time marching) or one
+// implicit time step at a time. Linear systems: FGMRES on the saddle point,
+// preconditioned by a Schur-complement field split whose velocity and pressure
+// blocks are algebraic multigrid (hypre BoomerAMG) by default.
+//
+// Options prefixes: -flow_ (outer KSP), -velocity_ (velocity block), -pressure_
+// (Schur complement block), e.g. -pressure_ksp_monitor, -flow_ksp_rtol.
+#include "fvm/BrinkmanSchur.h"
+#include "fvm/Medium.h"
+#include "fvm/StaggeredAssembler.h"
+#include <functional>
+#include <memory>
+#include <petscksp.h>
+
+namespace fvm {
+
+struct SolverSettings {
+  double linearRtol = 1e-8;   // outer KSP relative tolerance
+  int linearMaxIt = 500;      // outer KSP iteration cap
+  double picardRtol = 1e-8;   // nonlinear residual target (relative to the right-hand side)
+  int picardMaxIt = 50;       // Picard iteration cap
+  double cfl = 0.5;           // transient: time step = cfl * min(h/|u|)
+  bool brinkmanSchur = true;  // Cahouet-Chabard Schur preconditioner (false: PETSc's selfp)
+};
+
+struct SolveReport {
+  bool converged = false;
+  int picardIterations = 0;
+  int linearIterations = 0;    // summed over Picard iterations
+  int lastLinearIterations = 0;
+  double residual = 0;         // final relative nonlinear residual
+  std::string reason;          // why it stopped if not converged
+};
+
+class FlowSolver {
+public:
+  FlowSolver(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc,
+             const SolverSettings &settings);
+  ~FlowSolver();
+  FlowSolver(const FlowSolver &) = delete;
+  FlowSolver &operator=(const FlowSolver &) = delete;
+
+  // Called before each Picard iteration with the current state, so a
+  // velocity-dependent exchange (drag closures) can update the medium.
+  using MediumUpdate = std::function<void(Vec state, Medium &medium)>;
+  void setMediumUpdate(MediumUpdate fn) { update_ = std::move(fn); }
+  // Optional per-Picard-iteration monitor (iteration, residual, linear its).
+  using Monitor = std::function<void(int, double, int)>;
+  void setMonitor(Monitor fn) { monitor_ = std::move(fn); }
+
+  SolveReport solveSteady(Medium &medium);
+  // One backward-Euler step of size dt from the current state.
+  SolveReport step(Medium &medium, double dt);
+  // Largest stable/accurate step for the current state: cfl * min h/|u|, capped by dtMax.
+  double cflStep(double dtMax) const;
+
+  Vec state() const { return x_; } // [u v w p] on the staggered DMDA
+  const mesh::Grid &grid() const { return grid_; }
+  const StaggeredAssembler &assembler() const { return asm_; }
+  KSP ksp() const { return ksp_; }
+
+private:
+  SolveReport solve(Medium &medium, double dt);
+  void configureKsp();
+  const mesh::Grid &grid_;
+  StaggeredAssembler asm_;
+  SolverSettings set_;
+  Mat A_ = nullptr;
+  Vec x_ = nullptr, b_ = nullptr, r_ = nullptr;
+  Vec xLocal_ = nullptr, oldLocal_ = nullptr, medLocal_ = nullptr;
+  KSP ksp_ = nullptr;
+  std::unique_ptr<BrinkmanSchur> schur_;
+  bool kspReady_ = false;
+  MediumUpdate update_;
+  Monitor monitor_;
+};
+
+} // namespace fvm

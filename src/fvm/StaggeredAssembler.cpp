@@ -1,0 +1,403 @@
+#include "fvm/StaggeredAssembler.h"
+#include "fvm/Medium.h"
+#include <algorithm>
+#include <stdexcept>
+
+namespace fvm {
+namespace {
+
+// A value seen by a stencil: mult * x[col] + cst (col < 0: a known value).
+// Boundary conditions enter only here, through ghost reflections and known faces.
+struct Affine {
+  PetscInt col = -1;
+  double mult = 0.0;
+  double cst = 0.0;
+};
+
+struct Row {
+  std::vector<PetscInt> cols;
+  std::vector<PetscScalar> vals;
+  double rhs = 0.0;
+  void clear() {
+    cols.clear();
+    vals.clear();
+    rhs = 0.0;
+  }
+  void add(const Affine &t, double a) {
+    if (t.col >= 0) {
+      cols.push_back(t.col);
+      vals.push_back(a * t.mult);
+    }
+    rhs -= a * t.cst;
+  }
+  void addCol(PetscInt c, double a) {
+    cols.push_back(c);
+    vals.push_back(a);
+  }
+};
+
+// Everything the discrete operator reads, with index helpers on the ghosted layout.
+struct Stencil {
+  const mesh::Grid &g;
+  const StaggeredAssembler &asmb;
+  PetscInt N[3];
+  double h[3];
+  bool per[3];
+  mesh::SideKind kind[3];
+  PetscInt gs[3], gm[3];
+  const PetscScalar *med = nullptr; // ghosted medium, kMediumDof per cell
+  const PetscScalar *it = nullptr;  // ghosted iterate (may be null)
+  const PetscScalar *old = nullptr; // ghosted old state (may be null)
+
+  Stencil(const mesh::Grid &grid, const StaggeredAssembler &a) : g(grid), asmb(a) {
+    for (int d = 0; d < 3; ++d) {
+      N[d] = g.cells()[d];
+      h[d] = g.h(d);
+      per[d] = g.periodic(d);
+      kind[d] = d == 0 ? mesh::SideKind::Wall : g.side(d);
+    }
+    PetscInt xs, ys, zs, xm, ym, zm;
+    DMDAGetGhostCorners(g.dm(), &xs, &ys, &zs, &xm, &ym, &zm);
+    gs[0] = xs, gs[1] = ys, gs[2] = zs;
+    gm[0] = xm, gm[1] = ym, gm[2] = zm;
+  }
+  PetscInt cellLocal(const PetscInt c[3]) const {
+    return ((c[2] - gs[2]) * gm[1] + (c[1] - gs[1])) * gm[0] + (c[0] - gs[0]);
+  }
+  // Cell index for reading cell data: wrap is done by the ghosted layout, clamp at non-periodic sides.
+  void clampCell(PetscInt c[3]) const {
+    for (int d = 0; d < 3; ++d)
+      if (!per[d]) c[d] = std::min(std::max(c[d], (PetscInt)0), N[d] - 1);
+  }
+  double medium(PetscInt i, PetscInt j, PetscInt k, int comp) const {
+    PetscInt c[3] = {i, j, k};
+    clampCell(c);
+    return med[cellLocal(c) * kMediumDof + comp];
+  }
+  double medium(const PetscInt c[3], int comp) const { return medium(c[0], c[1], c[2], comp); }
+
+  // Velocity component c at staggered position p (p[c] = face index 0..N[c], other
+  // entries cell indices, possibly one outside the domain).
+  Affine vel(int c, const PetscInt pin[3]) const {
+    PetscInt p[3] = {pin[0], pin[1], pin[2]};
+    double mult = 1.0;
+    for (int d = 0; d < 3; ++d) {
+      if (d == c || per[d]) continue;
+      if (p[d] < 0) {
+        // x = 0: tangential velocity 0 (inlet). y/z: wall -> 0, slip -> zero gradient.
+        mult *= (d == 0 || kind[d] == mesh::SideKind::Wall) ? -1.0 : 1.0;
+        p[d] = 0;
+      } else if (p[d] >= N[d]) {
+        // x = Lx: zero normal gradient (outlet). y/z as above.
+        mult *= (d == 0 || kind[d] != mesh::SideKind::Wall) ? 1.0 : -1.0;
+        p[d] = N[d] - 1;
+      }
+    }
+    Affine a;
+    PetscInt f = p[c];
+    if (c == 0) {
+      if (f <= 0) { // inlet face: known
+        a.cst = mult * asmb.inletVelocity(p[1], p[2], medium(0, p[1], p[2], kN));
+        return a;
+      }
+      if (f > N[0]) f = N[0]; // beyond the outlet: zero gradient
+    } else if (!per[c]) {
+      if (f <= 0 || f >= N[c]) return a; // wall-normal velocity is 0
+    }
+    PetscInt cell[3] = {p[0], p[1], p[2]};
+    cell[c] = f - 1; // face f is stored in the cell below it (periodic: -1 is a ghost of N-1)
+    a.col = cellLocal(cell) * 4 + c;
+    a.mult = mult;
+    return a;
+  }
+  PetscInt pressureCol(const PetscInt c[3]) const { return cellLocal(c) * 4 + 3; }
+  double value(const PetscScalar *x, const Affine &a) const {
+    return (x && a.col >= 0 ? a.mult * x[a.col] : 0.0) + a.cst;
+  }
+  // Porosity-like cell quantity averaged onto face p (direction c).
+  double faceAvg(int c, const PetscInt p[3], int comp) const {
+    PetscInt lo[3] = {p[0], p[1], p[2]}, hi[3] = {p[0], p[1], p[2]};
+    lo[c] = p[c] - 1;
+    hi[c] = p[c];
+    return 0.5 * (medium(lo, comp) + medium(hi, comp));
+  }
+  // Exchange coefficient on a face: the resistance per superficial velocity,
+  // beta/n^2, is what adds up in series, so average that (exact Darcy drop
+  // for a slab whose edges lie on faces), then convert back with n_f^2.
+  double faceBeta(int c, const PetscInt p[3]) const {
+    PetscInt lo[3] = {p[0], p[1], p[2]}, hi[3] = {p[0], p[1], p[2]};
+    lo[c] = p[c] - 1;
+    hi[c] = p[c];
+    const double nl = medium(lo, kN), nh = medium(hi, kN), nf = 0.5 * (nl + nh);
+    return nf * nf * 0.5 * (medium(lo, kBeta) / (nl * nl) + medium(hi, kBeta) / (nh * nh));
+  }
+  // Cell quantity averaged onto the edge at face p (direction c), offset side (+1/-1) in d.
+  double edgeAvg(int c, int d, const PetscInt p[3], int side, int comp) const {
+    double s = 0;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) {
+        PetscInt q[3] = {p[0], p[1], p[2]};
+        q[c] = p[c] - 1 + a;
+        q[d] = p[d] + (side > 0 ? b : -b);
+        s += medium(q, comp);
+      }
+    return 0.25 * s;
+  }
+};
+
+} // namespace
+
+double StaggeredAssembler::inletVelocity(PetscInt j, PetscInt k, double n) const {
+  return bc_.inletSuperficial(grid_.centre(1, j), grid_.centre(2, k)) / n;
+}
+
+StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc)
+    : grid_(grid), fluid_(fluid), bc_(bc) {
+  // Symbolic pass: the same emitter, counting columns per row for preallocation.
+  ISLocalToGlobalMapping l2g;
+  DMGetLocalToGlobalMapping(grid_.dm(), &l2g);
+  PetscInt rstart, rend;
+  {
+    Vec v;
+    DMGetGlobalVector(grid_.dm(), &v);
+    VecGetOwnershipRange(v, &rstart, &rend);
+    DMRestoreGlobalVector(grid_.dm(), &v);
+  }
+  const PetscInt nloc = rend - rstart;
+  dnnz_.assign(nloc, 0);
+  onnz_.assign(nloc, 0);
+  struct Counter {
+    ISLocalToGlobalMapping l2g;
+    PetscInt rstart, rend;
+    std::vector<PetscInt> &d, &o;
+    std::vector<PetscInt> g;
+    std::vector<PetscInt> urows, prows;
+    void row(PetscInt lrow, int comp, Row &r) {
+      PetscInt grow;
+      ISLocalToGlobalMappingApply(l2g, 1, &lrow, &grow);
+      g.resize(r.cols.size());
+      ISLocalToGlobalMappingApply(l2g, (PetscInt)r.cols.size(), r.cols.data(), g.data());
+      std::sort(g.begin(), g.end());
+      g.erase(std::unique(g.begin(), g.end()), g.end());
+      for (PetscInt c : g) (c >= rstart && c < rend ? d : o)[grow - rstart]++;
+      (comp < 3 ? urows : prows).push_back(grow);
+    }
+  } counter{l2g, rstart, rend, dnnz_, onnz_, {}, {}, {}};
+  Vec medLocal;
+  Vec medGlobal;
+  DM mdm = grid_.createCompatible(kMediumDof);
+  DMCreateGlobalVector(mdm, &medGlobal);
+  VecSet(medGlobal, 1.0);
+  DMCreateLocalVector(mdm, &medLocal);
+  DMGlobalToLocal(mdm, medGlobal, INSERT_VALUES, medLocal);
+  AssemblyState st;
+  st.mediumLocal = medLocal;
+  emit(counter, st);
+  VecDestroy(&medLocal);
+  VecDestroy(&medGlobal);
+  DMDestroy(&mdm);
+  MPI_Comm comm = grid_.decomposition().comm();
+  ISCreateGeneral(comm, (PetscInt)counter.urows.size(), counter.urows.data(), PETSC_COPY_VALUES, &isU_);
+  ISCreateGeneral(comm, (PetscInt)counter.prows.size(), counter.prows.data(), PETSC_COPY_VALUES, &isP_);
+  ISSort(isU_);
+  ISSort(isP_);
+}
+
+StaggeredAssembler::~StaggeredAssembler() {
+  ISDestroy(&isU_);
+  ISDestroy(&isP_);
+}
+
+Mat StaggeredAssembler::createMatrix() const {
+  Mat A;
+  MPI_Comm comm = grid_.decomposition().comm();
+  MatCreate(comm, &A);
+  MatSetSizes(A, (PetscInt)dnnz_.size(), (PetscInt)dnnz_.size(), PETSC_DETERMINE, PETSC_DETERMINE);
+  MatSetType(A, MATAIJ);
+  MatSeqAIJSetPreallocation(A, 0, dnnz_.data());
+  MatMPIAIJSetPreallocation(A, 0, dnnz_.data(), 0, onnz_.data());
+  ISLocalToGlobalMapping l2g;
+  DMGetLocalToGlobalMapping(grid_.dm(), &l2g);
+  MatSetLocalToGlobalMapping(A, l2g, l2g);
+  MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);
+  return A;
+}
+
+void StaggeredAssembler::assemble(Mat A, Vec b, const AssemblyState &s) const {
+  struct Writer {
+    Mat A;
+    PetscScalar *b;
+    PetscInt gs[3], gm[3], os[3], om[3];
+    void row(PetscInt lrow, int comp, Row &r) {
+      MatSetValuesLocal(A, 1, &lrow, (PetscInt)r.cols.size(), r.cols.data(), r.vals.data(), ADD_VALUES);
+      // Local (ghosted) cell index -> owned offset in the global array.
+      PetscInt cell = lrow / 4;
+      PetscInt i = cell % gm[0] + gs[0], j = (cell / gm[0]) % gm[1] + gs[1], k = cell / (gm[0] * gm[1]) + gs[2];
+      b[(((k - os[2]) * om[1] + (j - os[1])) * om[0] + (i - os[0])) * 4 + comp] = r.rhs;
+    }
+  } w;
+  w.A = A;
+  DMDAGetGhostCorners(grid_.dm(), &w.gs[0], &w.gs[1], &w.gs[2], &w.gm[0], &w.gm[1], &w.gm[2]);
+  DMDAGetCorners(grid_.dm(), &w.os[0], &w.os[1], &w.os[2], &w.om[0], &w.om[1], &w.om[2]);
+  MatZeroEntries(A);
+  VecGetArray(b, &w.b);
+  emit(w, s);
+  VecRestoreArray(b, &w.b);
+  MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY);
+}
+
+template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblyState &s) const {
+  Stencil S(grid_, *this);
+  VecGetArrayRead(s.mediumLocal, &S.med);
+  if (s.iterateLocal) VecGetArrayRead(s.iterateLocal, &S.it);
+  if (s.oldLocal) VecGetArrayRead(s.oldLocal, &S.old);
+  const double mu = fluid_.viscosity, rho = fluid_.density;
+  const bool conv = fluid_.convection && rho > 0;
+  const bool transient = s.dt > 0;
+  const double dummyDiag = mu * (2 / (S.h[0] * S.h[0]) + 2 / (S.h[1] * S.h[1]) + 2 / (S.h[2] * S.h[2]));
+  const mesh::Int3 st = grid_.ownedStart(), cnt = grid_.ownedCount();
+  Row r;
+  r.cols.reserve(64);
+  r.vals.reserve(64);
+
+  for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
+    for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
+      for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i) {
+        const PetscInt cell[3] = {i, j, k};
+        const PetscInt lcell = S.cellLocal(cell);
+        // ---- momentum, component c, on the +c face of this cell
+        for (int c = 0; c < 3; ++c) {
+          r.clear();
+          const PetscInt lrow = lcell * 4 + c;
+          const PetscInt f = cell[c] + 1;
+          if (c != 0 && !S.per[c] && f == S.N[c]) { // wall-normal dummy
+            r.addCol(lrow, dummyDiag);
+            sink.row(lrow, c, r);
+            continue;
+          }
+          const bool half = (c == 0 && f == S.N[0]); // outlet face: half control volume
+          const double vol = half ? 0.5 : 1.0;
+          PetscInt p[3] = {i, j, k};
+          p[c] = f;
+          const double hc = S.h[c];
+          const double nf = S.faceAvg(c, p, kN);
+          const Affine self = S.vel(c, p);
+          // pressure gradient, -n grad p moved to the left: + n dp/dx
+          {
+            PetscInt lo[3] = {i, j, k};
+            lo[c] = f - 1;
+            r.addCol(S.pressureCol(lo), -nf / hc);
+            if (half) {
+              r.rhs -= nf * bc_.outletPressure / hc;
+            } else {
+              PetscInt hi[3] = {i, j, k};
+              hi[c] = f;
+              if (S.per[c] && hi[c] >= S.N[c]) hi[c] = S.N[c]; // ghost of cell 0
+              r.addCol(S.pressureCol(hi), nf / hc);
+            }
+          }
+          // viscous term, -div(n mu grad u), along c (between cell centres)
+          {
+            PetscInt pm[3] = {p[0], p[1], p[2]}, pp[3] = {p[0], p[1], p[2]};
+            pm[c] = f - 1;
+            pp[c] = f + 1;
+            PetscInt clo[3] = {i, j, k}, chi[3] = {i, j, k};
+            clo[c] = f - 1;
+            chi[c] = f;
+            const double alo = mu * S.medium(clo, kN) / (hc * hc);
+            // lower flux: alo (u_f - u_{f-1})
+            r.add(self, alo);
+            r.add(S.vel(c, pm), -alo);
+            if (!half) {
+              const double ahi = mu * S.medium(chi, kN) / (hc * hc);
+              r.add(self, ahi);
+              r.add(S.vel(c, pp), -ahi);
+            }
+          }
+          // viscous term across the other directions (through edges)
+          for (int d = 0; d < 3; ++d) {
+            if (d == c) continue;
+            const double hd = S.h[d];
+            for (int side = -1; side <= 1; side += 2) {
+              PetscInt q[3] = {p[0], p[1], p[2]};
+              q[d] += side;
+              const double a = vol * mu * S.edgeAvg(c, d, p, side, kN) / (hd * hd);
+              r.add(self, a);
+              r.add(S.vel(c, q), -a);
+            }
+          }
+          // convection, div(rho n u u), central, Picard-linearised
+          if (conv) {
+            // along c: fluxes at the cell centres f-1 and f (or at the outlet face itself)
+            {
+              PetscInt pm[3] = {p[0], p[1], p[2]}, pp[3] = {p[0], p[1], p[2]};
+              pm[c] = f - 1;
+              pp[c] = f + 1;
+              PetscInt clo[3] = {i, j, k}, chi[3] = {i, j, k};
+              clo[c] = f - 1;
+              chi[c] = f;
+              const Affine um = S.vel(c, pm), up = S.vel(c, pp);
+              const double us = S.value(S.it, self);
+              const double mlo = rho * S.medium(clo, kN) * 0.5 * (S.value(S.it, um) + us);
+              r.add(self, -0.5 * mlo / hc);
+              r.add(um, -0.5 * mlo / hc);
+              if (half) {
+                const double mhi = rho * nf * us;
+                r.add(self, mhi / hc);
+              } else {
+                const double mhi = rho * S.medium(chi, kN) * 0.5 * (us + S.value(S.it, up));
+                r.add(self, 0.5 * mhi / hc);
+                r.add(up, 0.5 * mhi / hc);
+              }
+            }
+            for (int d = 0; d < 3; ++d) {
+              if (d == c) continue;
+              const double hd = S.h[d];
+              for (int side = -1; side <= 1; side += 2) {
+                // transport velocity (component d) on this edge: mean of the two d-faces
+                PetscInt a0[3] = {p[0], p[1], p[2]}, a1[3] = {p[0], p[1], p[2]};
+                a0[c] = f - 1;
+                a1[c] = f;
+                a0[d] = a1[d] = side > 0 ? p[d] + 1 : p[d];
+                const double vd = 0.5 * (S.value(S.it, S.vel(d, a0)) + S.value(S.it, S.vel(d, a1)));
+                const double m = rho * S.edgeAvg(c, d, p, side, kN) * vd * side * vol / hd;
+                PetscInt q[3] = {p[0], p[1], p[2]};
+                q[d] += side;
+                r.add(self, 0.5 * m);
+                r.add(S.vel(c, q), 0.5 * m);
+              }
+            }
+          }
+          // momentum exchange (semi-implicit part), sources, time derivative
+          const double beta = S.faceBeta(c, p);
+          double diag = vol * beta;
+          double rhs = vol * (S.faceAvg(c, p, kBetaUp + c) + S.faceAvg(c, p, kForce + c));
+          if (transient) {
+            diag += vol * rho * nf / s.dt;
+            rhs += vol * rho * S.faceAvg(c, p, kNOld) * S.value(S.old, self) / s.dt;
+          }
+          r.addCol(lrow, diag);
+          r.rhs += rhs;
+          sink.row(lrow, c, r);
+        }
+        // ---- continuity: -div(n u) = -q
+        r.clear();
+        const PetscInt prow = lcell * 4 + 3;
+        for (int d = 0; d < 3; ++d) {
+          PetscInt lo[3] = {i, j, k}, hi[3] = {i, j, k};
+          lo[d] = cell[d];
+          hi[d] = cell[d] + 1;
+          r.add(S.vel(d, hi), -S.faceAvg(d, hi, kN) / S.h[d]);
+          r.add(S.vel(d, lo), S.faceAvg(d, lo, kN) / S.h[d]);
+        }
+        r.addCol(prow, 0.0); // keep the diagonal in the pattern (fieldsplit, ILU)
+        r.rhs -= S.medium(cell, kMassSource);
+        sink.row(prow, 3, r);
+      }
+  VecRestoreArrayRead(s.mediumLocal, &S.med);
+  if (s.iterateLocal) VecRestoreArrayRead(s.iterateLocal, &S.it);
+  if (s.oldLocal) VecRestoreArrayRead(s.oldLocal, &S.old);
+}
+
+} // namespace fvm

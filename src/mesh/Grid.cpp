@@ -1,0 +1,52 @@
+#include "mesh/Grid.h"
+#include <stdexcept>
+
+namespace mesh {
+
+SideKind parseSideKind(const std::string &s) {
+  if (s == "periodic") return SideKind::Periodic;
+  if (s == "slip") return SideKind::Slip;
+  if (s == "wall") return SideKind::Wall;
+  throw std::invalid_argument("'" + s + "' is not a boundary kind (periodic, slip, wall)");
+}
+
+const char *sideKindName(SideKind k) {
+  switch (k) {
+  case SideKind::Periodic: return "periodic";
+  case SideKind::Slip: return "slip";
+  case SideKind::Wall: return "wall";
+  }
+  return "?";
+}
+
+bool Grid::periodic(int d) const { return d == 0 ? false : side(d) == SideKind::Periodic; }
+
+Grid::Grid(MPI_Comm comm, const GridSpec &spec, PetscInt dof) : spec_(spec) {
+  DMBoundaryType bt[3];
+  for (int d = 0; d < 3; ++d) bt[d] = periodic(d) ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE;
+  const PetscInt *l[3] = {nullptr, nullptr, nullptr};
+  for (int d = 0; d < 3; ++d)
+    if (!spec.ownership[d].empty()) l[d] = spec.ownership[d].data();
+  PetscErrorCode ierr = DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, spec.cells[0], spec.cells[1],
+                                     spec.cells[2], spec.procs[0], spec.procs[1], spec.procs[2], dof, 1, l[0], l[1],
+                                     l[2], &da_);
+  if (!ierr) ierr = DMSetUp(da_);
+  if (ierr) throw std::runtime_error("could not create the fluid DMDA (check -da_grid_* against -da_processors_*)");
+  DMDASetUniformCoordinates(da_, 0.5 * h(0), spec.length[0] - 0.5 * h(0), 0.5 * h(1), spec.length[1] - 0.5 * h(1),
+                            0.5 * h(2), spec.length[2] - 0.5 * h(2));
+  PetscInt xs, ys, zs, xm, ym, zm;
+  DMDAGetCorners(da_, &xs, &ys, &zs, &xm, &ym, &zm);
+  start_ = {(int)xs, (int)ys, (int)zs};
+  count_ = {(int)xm, (int)ym, (int)zm};
+  decomp_ = Decomposition::fromDMDA(da_, spec.length, {periodic(0), periodic(1), periodic(2)});
+}
+
+Grid::~Grid() { DMDestroy(&da_); }
+
+DM Grid::createCompatible(PetscInt dof) const {
+  DM other;
+  DMDACreateCompatibleDMDA(da_, dof, &other);
+  return other;
+}
+
+} // namespace mesh
