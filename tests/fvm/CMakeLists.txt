@@ -1,6 +1,7 @@
-foreach(t poiseuille porous_slab)
+foreach(t poiseuille porous_slab mms)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE fibreperm_fvm)
 endforeach()
 fibreperm_add_mpi_test(NAME fvm_poiseuille COMMAND test_poiseuille RANKS 1 2 3 LABELS fvm)
 fibreperm_add_mpi_test(NAME fvm_porous_slab COMMAND test_porous_slab RANKS 1 2 3 LABELS fvm)
+fibreperm_add_mpi_test(NAME fvm_mms COMMAND test_mms RANKS 1 2 LABELS fvm)
