@@ -29,7 +29,6 @@ add_subdirectory(src/fvm)
 if(EXISTS ${CMAKE_SOURCE_DIR}/src/dem/CMakeLists.txt)
   add_subdirectory(src/dem)
 endif()
-add_subdirectory(src/io)
 add_subdirectory(src/app)
 
 enable_testing()

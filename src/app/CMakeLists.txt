@@ -1,1 +1,6 @@
-# filled in by the app work
+add_library(fibreperm_app Options.cpp Effects.cpp Output.cpp Scene.cpp FluidOptions.cpp
+            scenes/ZoneFlow.cpp scenes/PorousSlabScene.cpp scenes/PermeabilityScene.cpp)
+target_link_libraries(fibreperm_app PUBLIC fibreperm_fvm)
+add_executable(fibreperm main.cpp)
+target_link_libraries(fibreperm PRIVATE fibreperm_app)
+set_target_properties(fibreperm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

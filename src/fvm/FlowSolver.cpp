@@ -1,4 +1,5 @@
 #include "fvm/FlowSolver.h"
+#include <algorithm>
 #include <cmath>
 
 namespace fvm {
@@ -45,8 +46,10 @@ void FlowSolver::configureKsp() {
   setDefault("-flow_pc_fieldsplit_schur_precondition", "selfp");
   setDefault("-velocity_ksp_type", "preonly");
   setDefault("-velocity_pc_type", "hypre");
-  setDefault("-pressure_ksp_type", "preonly");
-  setDefault("-pressure_pc_type", "hypre");
+  if (!schur_) { // with the Brinkman Schur PC, -pressure_ steers its inner solve (defaults set there)
+    setDefault("-pressure_ksp_type", "preonly");
+    setDefault("-pressure_pc_type", "hypre");
+  }
   KSPCreate(grid_.decomposition().comm(), &ksp_);
   KSPSetOptionsPrefix(ksp_, "flow_");
   KSPSetTolerances(ksp_, set_.linearRtol, 1e-50, PETSC_DEFAULT, set_.linearMaxIt);
@@ -56,6 +59,10 @@ void FlowSolver::configureKsp() {
   PCFieldSplitSetIS(pc, "velocity", asm_.velocityRows());
   PCFieldSplitSetIS(pc, "pressure", asm_.pressureRows());
   KSPSetFromOptions(ksp_);
+  // Relative tolerances measure the reduction of the current residual, so a
+  // Picard step that starts close to the answer does not over-solve.
+  KSPConvergedDefaultSetUIRNorm(ksp_);
+  KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE); // Picard and time steps start from the last state
 }
 
 double FlowSolver::cflStep(double dtMax) const {
@@ -66,6 +73,49 @@ double FlowSolver::cflStep(double dtMax) const {
     rate = std::max(rate, m / grid_.h(c));
   }
   return rate > 0 ? std::min(dtMax, set_.cfl / rate) : dtMax;
+}
+
+void FlowSolver::setupKsp(double dt) {
+  KSPSetOperators(ksp_, A_, A_);
+  if (schur_) schur_->update(medLocal_, dt);
+  if (kspReady_) return;
+  PC pc;
+  KSPGetPC(ksp_, &pc);
+  if (schur_) PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_USER, schur_->operatorL());
+  KSPSetUp(ksp_);
+  PCType t;
+  PCGetType(pc, &t);
+  PetscBool isfs;
+  PetscStrcmp(t, PCFIELDSPLIT, &isfs);
+  if (isfs) {
+    PetscInt n;
+    KSP *sub;
+    PCFieldSplitGetSubKSP(pc, &n, &sub);
+    if (n == 2) {
+      KSPSetOptionsPrefix(sub[0], "velocity_");
+      KSPSetOptionsPrefix(sub[1], schur_ ? "schur_" : "pressure_");
+      KSPSetFromOptions(sub[0]);
+      KSPSetFromOptions(sub[1]);
+      if (schur_) {
+        PC spc;
+        KSPSetType(sub[1], KSPPREONLY);
+        KSPGetPC(sub[1], &spc);
+        schur_->attach(spc);
+      }
+    }
+    PetscFree(sub);
+  }
+  kspReady_ = true;
+}
+
+void FlowSolver::prepare(Medium &medium) {
+  if (!medLocal_) DMCreateLocalVector(medium.dm(), &medLocal_);
+  if (update_) update_(x_, medium);
+  DMGlobalToLocal(medium.dm(), medium.global(), INSERT_VALUES, medLocal_);
+  DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, xLocal_);
+  AssemblyState st{medLocal_, xLocal_, nullptr, 0.0};
+  asm_.assemble(A_, b_, st);
+  setupKsp(0.0);
 }
 
 SolveReport FlowSolver::solveSteady(Medium &medium) { return solve(medium, 0.0); }
@@ -95,6 +145,13 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
       return rep;
     }
     if (it > 0 && res < set_.picardRtol) {
+      // Polish with one tight linear solve on the converged operator, so mass
+      // conservation (div n U = q) holds to the linear tolerance, not the Picard one.
+      KSPSetTolerances(ksp_, set_.linearRtol, 1e-50, PETSC_DEFAULT, set_.linearMaxIt);
+      KSPSolve(ksp_, b_, x_);
+      PetscInt its;
+      KSPGetIterationNumber(ksp_, &its);
+      rep.linearIterations += (int)its;
       rep.converged = true;
       return rep;
     }
@@ -103,37 +160,10 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
                    " in " + std::to_string(set_.picardMaxIt) + " iterations (residual " + std::to_string(res) + ")";
       return rep;
     }
-    KSPSetOperators(ksp_, A_, A_);
-    if (schur_) schur_->update(medLocal_, dt);
-    if (!kspReady_) {
-      PC pc;
-      KSPGetPC(ksp_, &pc);
-      if (schur_) PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_USER, schur_->operatorL());
-      KSPSetUp(ksp_);
-      PCType t;
-      PCGetType(pc, &t);
-      PetscBool isfs;
-      PetscStrcmp(t, PCFIELDSPLIT, &isfs);
-      if (isfs) {
-        PetscInt n;
-        KSP *sub;
-        PCFieldSplitGetSubKSP(pc, &n, &sub);
-        if (n == 2) {
-          KSPSetOptionsPrefix(sub[0], "velocity_");
-          KSPSetOptionsPrefix(sub[1], schur_ ? "schur_" : "pressure_");
-          KSPSetFromOptions(sub[0]);
-          KSPSetFromOptions(sub[1]);
-          if (schur_) {
-            PC spc;
-            KSPSetType(sub[1], KSPPREONLY);
-            KSPGetPC(sub[1], &spc);
-            schur_->attach(spc);
-          }
-        }
-        PetscFree(sub);
-      }
-      kspReady_ = true;
-    }
+    setupKsp(dt);
+    // Inexact Picard: each linear solve only needs to beat the nonlinear target.
+    if (!linear) KSPSetTolerances(ksp_, std::max(set_.linearRtol, 1e-3), 0.1 * set_.picardRtol * bnorm, PETSC_DEFAULT,
+                                  set_.linearMaxIt);
     KSPSolve(ksp_, b_, x_);
     KSPConvergedReason reason;
     KSPGetConvergedReason(ksp_, &reason);

@@ -50,6 +50,9 @@ public:
   using Monitor = std::function<void(int, double, int)>;
   void setMonitor(Monitor fn) { monitor_ = std::move(fn); }
 
+  // Assemble once and set up the solvers, so every solver option is read
+  // (and a misspelt one caught) before the real work starts.
+  void prepare(Medium &medium);
   SolveReport solveSteady(Medium &medium);
   // One backward-Euler step of size dt from the current state.
   SolveReport step(Medium &medium, double dt);
@@ -64,6 +67,7 @@ public:
 private:
   SolveReport solve(Medium &medium, double dt);
   void configureKsp();
+  void setupKsp(double dt);
   const mesh::Grid &grid_;
   StaggeredAssembler asm_;
   SolverSettings set_;

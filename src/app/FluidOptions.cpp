@@ -1,0 +1,52 @@
+#include "app/FluidOptions.h"
+
+namespace app {
+
+void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
+  opt.group("Domain and fluid grid");
+  grid.length = opt.real3("-domain_size", def.length, "m", "fluid box Lx,Ly,Lz; flow along +x", 0.0, true);
+  const char *gname[3] = {"-da_grid_x", "-da_grid_y", "-da_grid_z"};
+  const char *gpro[3] = {"-da_processors_x", "-da_processors_y", "-da_processors_z"};
+  for (int d = 0; d < 3; ++d) {
+    grid.cells[d] = opt.integer(gname[d], def.cells[d], "fluid cells in this direction", 1);
+    grid.procs[d] = opt.integer(gpro[d], PETSC_DECIDE, "ranks in this direction (PETSC_DECIDE = -1)", -1);
+    if (grid.procs[d] == 0) throw InputError(std::string(gpro[d]) + " must be >= 1 (or -1 to let PETSc decide)");
+  }
+  grid.sideY = mesh::parseSideKind(opt.text("-boundary_y", mesh::sideKindName(def.sideY),
+                                            "boundary on y = 0 and y = Ly", {"periodic", "slip", "wall"}));
+  grid.sideZ = mesh::parseSideKind(opt.text("-boundary_z", mesh::sideKindName(def.sideZ),
+                                            "boundary on z = 0 and z = Lz", {"periodic", "slip", "wall"}));
+  opt.group("Fluid");
+  inletVelocity = opt.real("-inlet_velocity", 0.01, "m/s", "superficial velocity at the inlet x = 0", 0.0);
+  fluid.density = opt.real("-fluid_density", 1000.0, "kg/m^3", "fluid density rho_f", 0.0, 1e300, true);
+  fluid.viscosity = opt.real("-fluid_viscosity", 1e-3, "Pa s", "dynamic viscosity mu_f", 0.0, 1e300, true);
+  fluid.convection = opt.flag("-flow_convection", true, "keep the convective term rho div(n U U)");
+  opt.group("Flow solver");
+  solver.linearRtol = opt.real("-flow_linear_rtol", 1e-8, "", "relative tolerance of each saddle-point solve", 0, 1, true);
+  solver.linearMaxIt = opt.integer("-flow_linear_max_it", 500, "iteration cap of each saddle-point solve", 1);
+  solver.picardRtol = opt.real("-flow_picard_rtol", 1e-8, "", "steady solve: nonlinear residual target", 0, 1, true);
+  solver.picardMaxIt = opt.integer("-flow_picard_max_it", 50, "steady solve: Picard iteration cap", 1);
+  solver.cfl = opt.real("-flow_cfl", 0.5, "", "transient solve: time step = cfl * min(h/|u|)", 0, 10, true);
+  const std::string schur =
+      opt.text("-flow_schur", "brinkman", "Schur complement preconditioner", {"brinkman", "selfp"});
+  solver.brinkmanSchur = schur == "brinkman";
+  if (opt.helpOnly()) return;
+  // A geometric pressure multigrid must be able to halve every direction per level.
+  char pc[64] = "";
+  PetscBool set = PETSC_FALSE;
+  PetscOptionsGetString(nullptr, nullptr, "-pressure_pc_type", pc, sizeof pc, &set);
+  if (set && std::string(pc) == "mg") {
+    PetscInt levels = 1;
+    PetscOptionsGetInt(nullptr, nullptr, "-pressure_pc_mg_levels", &levels, nullptr);
+    const int f = 1 << (levels - 1);
+    for (int d = 0; d < 3; ++d)
+      if (grid.cells[d] % f != 0 || grid.cells[d] / f < 2)
+        throw InputError(std::string(gname[d]) + " = " + std::to_string(grid.cells[d]) +
+                         " cannot be coarsened by -pressure_pc_mg_levels " + std::to_string(levels) +
+                         ": each grid size must be divisible by " + std::to_string(f) + " and leave >= 2 cells");
+    if (!solver.brinkmanSchur)
+      throw InputError("-pressure_pc_type mg needs -flow_schur brinkman (selfp has no grid hierarchy)");
+  }
+}
+
+} // namespace app

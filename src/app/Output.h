@@ -1,0 +1,62 @@
+#pragma once
+// Results a script can read: summary.json (one object), history.csv (one row
+// per output step), and fields in HDF5 with an XDMF index for ParaView.
+#include <petscdmda.h>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace app {
+
+// Ordered JSON object of scalars, strings, booleans and small arrays.
+class Json {
+public:
+  Json &set(const std::string &k, double v);
+  Json &set(const std::string &k, int v);
+  Json &set(const std::string &k, bool v);
+  Json &set(const std::string &k, const std::string &v);
+  Json &set(const std::string &k, const char *v) { return set(k, std::string(v)); }
+  Json &set(const std::string &k, const std::vector<std::string> &v);
+  Json &set(const std::string &k, const std::vector<int> &v);
+  std::string str() const;
+
+private:
+  Json &raw(const std::string &k, const std::string &v);
+  std::vector<std::pair<std::string, std::string>> items_;
+};
+
+class OutputDir {
+public:
+  OutputDir(MPI_Comm comm, const std::string &dir); // creates it; removes a stale summary.json
+  const std::string &path() const { return dir_; }
+  std::string file(const std::string &name) const { return dir_ + "/" + name; }
+  // Written atomically (temporary file, then rename) by rank 0.
+  void writeSummary(const Json &j) const;
+
+private:
+  MPI_Comm comm_;
+  std::string dir_;
+};
+
+class History {
+public:
+  History(MPI_Comm comm, const std::string &path, const std::vector<std::string> &columns);
+  ~History();
+  void row(const std::vector<double> &values);
+
+private:
+  FILE *f_ = nullptr;
+  size_t ncol_;
+};
+
+// Cell fields of one DMDA grid written to DIR/<stem>.h5 with DIR/<stem>.xmf.
+struct FieldSet {
+  std::string name;
+  DM dm;
+  Vec v; // dof 1 (scalar) or 3 (vector)
+};
+void writeFields(MPI_Comm comm, const std::string &dir, const std::string &stem, const std::vector<FieldSet> &fields,
+                 const double length[3], const int cells[3]);
+
+} // namespace app

@@ -1,0 +1,101 @@
+#include "app/scenes/ZoneFlow.h"
+#include <cmath>
+
+namespace app {
+
+void ZoneFlow::readCommon(OptionReader &opt, const mesh::GridSpec &def) { set_.read(opt, def); }
+
+void ZoneFlow::setup(RunContext &ctx) {
+  if (!ctx.effects.has("flow")) throw InputError("this scene measures a flow: effect 'flow' must be active");
+  const double Lx = set_.grid.length[0];
+  if (thickness_ > Lx)
+    throw InputError("the porous zone (" + fmt(thickness_) + " m thick) does not fit in -domain_size Lx = " + fmt(Lx) +
+                     " m");
+  grid_ = std::make_unique<mesh::Grid>(ctx.comm, set_.grid, 4);
+  medium_ = std::make_unique<fvm::Medium>(*grid_);
+  fvm::FlowBoundary bc;
+  const double U = set_.inletVelocity;
+  bc.inletSuperficial = [U](double, double) { return U; };
+  solver_ = std::make_unique<fvm::FlowSolver>(*grid_, set_.fluid, bc, set_.solver);
+  cells_ = std::make_unique<fvm::CellFields>(*grid_);
+  // Zone: cells blended by the fraction of their x-extent inside [Lx/2 - T/2, Lx/2 + T/2].
+  const double a = 0.5 * (Lx - thickness_), b = 0.5 * (Lx + thickness_), h = grid_->h(0);
+  double nz, bz;
+  zoneCell(nz, bz);
+  zoneFraction_.clear();
+  medium_->forEachCell([&](double x, double, double, PetscScalar *v) {
+    const double frac = std::max(0.0, std::min(x + 0.5 * h, b) - std::max(x - 0.5 * h, a)) / h;
+    zoneFraction_.push_back(frac);
+    v[fvm::kN] = v[fvm::kNOld] = 1.0 - frac * (1.0 - nz);
+    v[fvm::kBeta] = frac * bz;
+  });
+  if (velocityDependent() && ctx.effects.has("drag")) {
+    solver_->setMediumUpdate([this](Vec state, fvm::Medium &m) {
+      cells_->fill(solver_->assembler(), *grid_, m, state);
+      const PetscScalar *u;
+      VecGetArrayRead(cells_->velocity, &u);
+      size_t idx = 0;
+      double nz2, bz2;
+      zoneCell(nz2, bz2);
+      m.forEachCell([&](double, double, double, PetscScalar *v) {
+        const double f = zoneFraction_[idx];
+        const double *w = u + 3 * idx++;
+        const double slip = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+        v[fvm::kBeta] = f > 0 ? f * zoneBeta(nz2, slip) : 0.0;
+      });
+      VecRestoreArrayRead(cells_->velocity, &u);
+    });
+  } else if (!ctx.effects.has("drag") && velocityDependent()) {
+    medium_->forEachCell([](double, double, double, PetscScalar *v) { v[fvm::kBeta] = 0; });
+  }
+  PetscLogStagePush(ctx.effects.stage("flow"));
+  solver_->prepare(*medium_);
+  PetscLogStagePop();
+}
+
+bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
+  History hist(ctx.comm, ctx.out.file("history.csv"), {"iteration", "residual", "linear_iterations"});
+  solver_->setMonitor([&](int it, double res, int lin) {
+    hist.row({(double)it, res, (double)lin});
+    ctx.say("  picard %2d  residual %.3e  (%d linear iterations)\n", it, res, lin);
+  });
+  PetscLogStagePush(ctx.effects.stage("flow"));
+  auto rep = solver_->solveSteady(*medium_);
+  PetscLogStagePop();
+  if (!rep.converged) {
+    failure = rep.reason;
+    return false;
+  }
+  // Pressure drop across the zone: plane means interpolated to its two faces.
+  auto pm = fvm::planeMeanPressure(*grid_, solver_->state());
+  const double Lx = set_.grid.length[0], h = grid_->h(0);
+  auto pAt = [&](double x) {
+    if (x <= 0.5 * h) return fvm::inletPressure(pm) + (pm[0] - fvm::inletPressure(pm)) * x / (0.5 * h);
+    if (x >= Lx - 0.5 * h) return pm.back() * (Lx - x) / (0.5 * h); // outlet p = 0
+    const double s = x / h - 0.5;
+    const int i = std::min((int)std::floor(s), (int)pm.size() - 2);
+    return pm[i] + (s - i) * (pm[i + 1] - pm[i]);
+  };
+  const double dp = pAt(0.5 * (Lx - thickness_)) - pAt(0.5 * (Lx + thickness_));
+  const double div = fvm::maxDivergence(solver_->assembler(), *grid_, *medium_, solver_->state());
+  cells_->fill(solver_->assembler(), *grid_, *medium_, solver_->state());
+  const double L[3] = {set_.grid.length[0], set_.grid.length[1], set_.grid.length[2]};
+  const int N[3] = {set_.grid.cells[0], set_.grid.cells[1], set_.grid.cells[2]};
+  writeFields(ctx.comm, ctx.out.path(), "fields",
+              {{"velocity", cells_->dm3, cells_->velocity},
+               {"pressure", cells_->dm1, cells_->pressure},
+               {"porosity", cells_->dm1, cells_->porosity}},
+              L, N);
+  summary.set("pressure_drop_Pa", dp)
+      .set("inlet_pressure_Pa", fvm::inletPressure(pm))
+      .set("picard_iterations", rep.picardIterations)
+      .set("linear_iterations", rep.linearIterations)
+      .set("flow_residual", rep.residual)
+      .set("max_divergence_per_s", div)
+      .set("superficial_velocity", set_.inletVelocity)
+      .set("viscosity", set_.fluid.viscosity);
+  results(summary, dp);
+  return true;
+}
+
+} // namespace app

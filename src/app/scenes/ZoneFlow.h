@@ -1,0 +1,36 @@
+#pragma once
+// Steady flow through a porous zone of thickness T centred in x (both scenes
+// with a fixed medium use it): builds the fluid, solves without time marching,
+// measures the pressure drop across the zone, writes fields and history.
+#include "app/FluidOptions.h"
+#include "app/Scene.h"
+#include "fvm/FlowDiagnostics.h"
+#include <memory>
+
+namespace app {
+
+class ZoneFlow : public Scene {
+public:
+  std::vector<int> grid() const override { return {set_.grid.cells[0], set_.grid.cells[1], set_.grid.cells[2]}; }
+  void setup(RunContext &ctx) override;
+  bool run(RunContext &ctx, Json &summary, std::string &failure) override;
+
+protected:
+  // Zone geometry and content, filled by the concrete scene.
+  double thickness_ = 0;
+  // Cell values inside the zone: fluid porosity and (initial) exchange coefficient.
+  virtual void zoneCell(double &n, double &beta) const = 0;
+  // Velocity-dependent exchange (null: fixed beta).
+  virtual bool velocityDependent() const { return false; }
+  virtual double zoneBeta(double n, double slip) const { return 0; }
+  virtual void results(Json &summary, double dp) const = 0;
+  void readCommon(OptionReader &opt, const mesh::GridSpec &def);
+  FluidSetup set_;
+  std::unique_ptr<mesh::Grid> grid_;
+  std::unique_ptr<fvm::Medium> medium_;
+  std::unique_ptr<fvm::FlowSolver> solver_;
+  std::unique_ptr<fvm::CellFields> cells_;
+  std::vector<double> zoneFraction_; // per owned cell: fraction of the cell inside the zone
+};
+
+} // namespace app

@@ -1,0 +1,83 @@
+#include "dem/CantileverTest.h"
+#include "dem/Decompose.h"
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace dem {
+
+CantileverResult runCantilever(MPI_Comm comm, const CantileverParams &p) {
+  int size;
+  MPI_Comm_size(comm, &size);
+  CantileverResult res;
+  const FibreSpec &f = p.fibre;
+  const int n = spheresPerFibre(f);
+  const int c = std::max(1, p.clampedSpheres);
+  if (n < c + 2) throw std::invalid_argument("cantilever: fibre too short for its clamp");
+  const double d = f.diameter, s = f.spacingRatio * d;
+  res.length = (n - c) * s;
+  res.E = p.bond.normalStiffness * s;
+  res.I = M_PI * std::pow(d, 4) / 64;
+  const double L = res.length;
+  res.loadPerLength = p.loadPerLength > 0 ? p.loadPerLength : 0.01 * L * 8 * res.E * res.I / std::pow(L, 4);
+  const double q = res.loadPerLength;
+  res.beamTheoryDeflection = q * std::pow(L, 4) / (8 * res.E * res.I);
+
+  const double zTop = (n - 1) * s + 3 * d;
+  const mesh::Vec3 box{4 * d + 2 * res.beamTheoryDeflection, 4 * d, zTop};
+  auto dec = decompose(comm, box, {false, false, false}, {4, 4, std::max(n, 4 * size)}, {1, 1, size});
+  DemConfig cfg;
+  cfg.bonds = true;
+  cfg.damping = true;
+  cfg.dampingCoefficient = p.dampingCoefficient;
+  cfg.bond = p.bond;
+  cfg.dtSafety = p.dtSafety;
+  DemSystem sys(dec, cfg);
+  FibreSpec fs = f;
+  fs.ends = EndCondition::BottomFixed;
+  fs.clampedSpheres = c;
+  const double x0 = 2 * d;
+  addFibre(sys, fs, x0, 2 * d, 0.0, 0, 0);
+  // Lumped load, applied as a persistent external force (it migrates with the sphere).
+  Particles &P = sys.particles();
+  for (int i = 0; i < P.nlocal; ++i) {
+    const int k = (int)P.gid[i];
+    if (k < c) continue;
+    const double share = (k == n - 1 && !p.uniformLumping) ? 0.5 : 1.0;
+    P.fext[i] = {q * s * share, 0, 0};
+  }
+  sys.setup(p.dt);
+  res.dt = sys.timeStep();
+  res.criticalDt = sys.criticalTimeStep();
+  const double fRef = q * s;
+  for (long st = 1; st <= p.maxSteps; ++st) {
+    sys.step();
+    if (st % p.checkEvery) continue;
+    // Converged when the unbalanced force is tiny compared with the load on one
+    // sphere, and the kinetic energy tiny compared with the external work.
+    const Particles &Q = sys.particles();
+    double l[3] = {0, 0, 0}, g[3];
+    for (int i = 0; i < Q.nlocal; ++i) {
+      if (Q.flags[i] & FixTrans) continue;
+      l[0] = std::max(l[0], norm(Q.f[i]));
+      l[1] += 0.5 * Q.m[i] * norm2(Q.v[i]) + 0.5 * Q.inertia[i] * norm2(Q.w[i]);
+      l[2] += dot(Q.fext[i], Q.x[i] - V3{x0, 2 * d, Q.x[i].z});
+    }
+    MPI_Allreduce(&l[0], &g[0], 1, MPI_DOUBLE, MPI_MAX, comm);
+    MPI_Allreduce(&l[1], &g[1], 2, MPI_DOUBLE, MPI_SUM, comm);
+    res.steps = st;
+    if (g[0] < p.tolerance * fRef && g[2] > 0 && g[1] < p.tolerance * g[2]) {
+      res.converged = true;
+      break;
+    }
+  }
+  double tip = 0, gt;
+  for (int i = 0; i < P.nlocal; ++i)
+    if (P.gid[i] == n - 1) tip = P.x[i].x - x0;
+  MPI_Allreduce(&tip, &gt, 1, MPI_DOUBLE, MPI_SUM, comm);
+  res.tipDeflection = gt;
+  res.relativeError = res.tipDeflection / res.beamTheoryDeflection - 1;
+  return res;
+}
+
+} // namespace dem

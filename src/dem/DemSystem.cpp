@@ -1,0 +1,487 @@
+#include "dem/DemSystem.h"
+#include <petsclog.h>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <map>
+#include <tuple>
+
+namespace dem {
+
+namespace {
+// PetscLog events, one per phase, registered once per process.
+struct Events {
+  PetscLogEvent forces, integrate, migrate, halo, neighbour;
+};
+const Events &events() {
+  static Events ev = [] {
+    Events e;
+    PetscClassId cid;
+    PetscClassIdRegister("DEM", &cid);
+    PetscLogEventRegister("DEMForces", cid, &e.forces);
+    PetscLogEventRegister("DEMIntegrate", cid, &e.integrate);
+    PetscLogEventRegister("DEMMigrate", cid, &e.migrate);
+    PetscLogEventRegister("DEMHalo", cid, &e.halo);
+    PetscLogEventRegister("DEMNeighbour", cid, &e.neighbour);
+    return e;
+  }();
+  return ev;
+}
+
+template <class T> void put(std::vector<char> &b, const T &v) {
+  const size_t n = b.size();
+  b.resize(n + sizeof(T));
+  std::memcpy(b.data() + n, &v, sizeof(T));
+}
+template <class T> T get(const char *&p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  p += sizeof(T);
+  return v;
+}
+inline double sgn(double v) { return (v > 0) - (v < 0); }
+} // namespace
+
+DemSystem::DemSystem(const mesh::Decomposition &decomp, const DemConfig &cfg)
+    : dec_(decomp), cfg_(cfg), law_(cfg.contact), ex_(decomp) {
+  events();
+  std::array<bool, 3> per{dec_.periodic(0), dec_.periodic(1), dec_.periodic(2)};
+  mi_ = MinImage(per, dec_.length());
+  for (int w = 0; w < 6; ++w) {
+    if (!cfg_.walls[w]) continue;
+    if (per[w / 2]) throw std::invalid_argument("DEM: a wall was requested on a periodic side");
+    wallDim_.push_back(w / 2);
+    wallSide_.push_back(w % 2);
+  }
+  P_.nwall = (int)wallDim_.size();
+  if (cfg_.contacts && cfg_.contact.model == ContactModel::LinearSpringDashpot && !(cfg_.contact.normalStiffness > 0))
+    throw std::invalid_argument("DEM: linear contact model needs a positive normal stiffness");
+  if (cfg_.contacts && !(cfg_.contact.restitution > 0 && cfg_.contact.restitution <= 1))
+    throw std::invalid_argument("DEM: restitution coefficient must lie in (0, 1]");
+}
+
+bool DemSystem::addParticle(const ParticleInit &p) {
+  if (setUp_) throw std::logic_error("DemSystem::addParticle after setup");
+  if (dec_.ownerOf(&p.x.x) != dec_.rank()) return false;
+  P_.addLocal(p);
+  return true;
+}
+
+void DemSystem::addBond(int64_t ga, V3 xa, double ra, int64_t gb, V3 xb, double rb) {
+  if (setUp_) throw std::logic_error("DemSystem::addBond after setup");
+  const int me = dec_.rank();
+  if (dec_.ownerOf(&xa.x) != me && dec_.ownerOf(&xb.x) != me) return;
+  Bond b;
+  b.ga = std::min(ga, gb);
+  b.gb = std::max(ga, gb);
+  b.R = cfg_.bond.radiusRatio * std::min(ra, rb);
+  bonds_.bonds.push_back(b);
+  maxBondLen_ = std::max(maxBondLen_, norm(mi_.delta(xa, xb)));
+}
+
+void DemSystem::setup(double requestedDt) {
+  MPI_Comm comm = dec_.comm();
+  double loc[2] = {0, maxBondLen_}, glob[2];
+  for (int i = 0; i < P_.nlocal; ++i) loc[0] = std::max(loc[0], P_.r[i]);
+  MPI_Allreduce(loc, glob, 2, MPI_DOUBLE, MPI_MAX, comm);
+  rmax_ = glob[0];
+  const double maxBond = glob[1];
+  skin_ = cfg_.skin >= 0 ? cfg_.skin : 0.2 * rmax_;
+  const bool interact = (cfg_.bonds && !bonds_.bonds.empty()) || cfg_.contacts || maxBond > 0;
+  halo_ = interact ? std::max(2 * rmax_, 1.1 * maxBond) + skin_ : 0.0;
+  for (int d = 0; d < 3 && halo_ > 0; ++d) {
+    const auto &c = dec_.cuts(d);
+    if (dec_.procs()[d] > 1)
+      for (size_t p = 0; p + 1 < c.size(); ++p)
+        if (c[p + 1] - c[p] < halo_)
+          throw std::invalid_argument("DEM: a rank's box is " + std::to_string(c[p + 1] - c[p]) + " m wide in direction " +
+                                      std::to_string(d) + ", less than the particle halo " + std::to_string(halo_) +
+                                      " m: use fewer ranks in that direction");
+    if (dec_.periodic(d) && dec_.length()[d] < 2 * halo_)
+      throw std::invalid_argument("DEM: periodic length in direction " + std::to_string(d) +
+                                  " is below twice the particle halo " + std::to_string(halo_) + " m");
+  }
+  // Expected global counts for the exchange checks (a bond counts where its lower-gid end lives).
+  {
+    std::unordered_set<int64_t> mine(P_.gid.begin(), P_.gid.begin() + P_.nlocal);
+    long l[2] = {P_.nlocal, 0}, g[2];
+    for (const Bond &b : bonds_.bonds) l[1] += mine.count(b.ga) ? 1 : 0;
+    MPI_Allreduce(l, g, 2, MPI_LONG, MPI_SUM, comm);
+    expectParticles_ = g[0];
+    expectBonds_ = g[1];
+  }
+  setUp_ = true;
+  rebuild();
+  computeForces(0.0);
+  dtCrit_ = computeCriticalTimeStep();
+  dt_ = chooseTimeStep(requestedDt, dtCrit_, cfg_.dtSafety).dt;
+}
+
+void DemSystem::rebuild() {
+  const Events &ev = events();
+  const int me = dec_.rank();
+  PetscLogEventBegin(ev.migrate, 0, 0, 0, 0);
+  HistoryMap hist;
+  if (cfg_.contacts) pairs_.collectHistory(P_, hist);
+  // Wrap into the periodic box and find the owners of particles that left.
+  std::map<int, std::vector<char>> partBuf, bondBuf, histBuf;
+  std::map<int, int> npart, nbond, nhist;
+  std::unordered_map<int64_t, int> departing;
+  int keep = 0;
+  const int nl = P_.nlocal;
+  P_.clearGhosts();
+  for (int i = 0; i < nl; ++i) {
+    dec_.wrap(&P_.x[i].x);
+    const int dest = dec_.ownerOf(&P_.x[i].x);
+    if (dest != me) {
+      P_.pack(i, partBuf[dest]);
+      ++npart[dest];
+      departing[P_.gid[i]] = dest;
+    } else {
+      P_.moveLocal(keep++, i);
+    }
+  }
+  P_.resizeLocal(keep);
+  if (!departing.empty()) {
+    // Bond and contact records travel with each departing end.
+    for (const Bond &b : bonds_.bonds) {
+      if (b.broken) continue;
+      int da = -1;
+      for (int64_t g : {b.ga, b.gb}) {
+        auto it = departing.find(g);
+        if (it == departing.end() || it->second == da) continue;
+        da = it->second;
+        BondStore::packRecord(b, bondBuf[da]);
+        ++nbond[da];
+      }
+    }
+    for (const auto &kv : hist) {
+      int da = -1;
+      for (int64_t g : {kv.first.a, kv.first.b}) {
+        auto it = departing.find(g);
+        if (it == departing.end() || it->second == da) continue;
+        da = it->second;
+        auto &hb = histBuf[da];
+        put(hb, kv.first.a);
+        put(hb, kv.first.b);
+        put(hb, kv.second);
+        ++nhist[da];
+      }
+    }
+  }
+  std::map<int, std::vector<char>> out;
+  for (auto &kv : partBuf) {
+    const int d = kv.first;
+    auto &o = out[d];
+    put(o, npart[d]);
+    o.insert(o.end(), kv.second.begin(), kv.second.end());
+    put(o, nbond[d]);
+    o.insert(o.end(), bondBuf[d].begin(), bondBuf[d].end());
+    put(o, nhist[d]);
+    o.insert(o.end(), histBuf[d].begin(), histBuf[d].end());
+  }
+  auto in = ex_.sparse(out);
+  if (!in.empty()) {
+    std::unordered_set<PairKey, PairKeyHash> have;
+    for (const Bond &b : bonds_.bonds) have.insert(PairKey(b.ga, b.gb));
+    for (auto &msg : in) {
+      const char *p = msg.second.data();
+      const int np = get<int>(p);
+      for (int k = 0; k < np; ++k) P_.unpackLocal(p);
+      const int nb = get<int>(p);
+      for (int k = 0; k < nb; ++k) {
+        Bond b = BondStore::unpackRecord(p);
+        if (have.insert(PairKey(b.ga, b.gb)).second) bonds_.bonds.push_back(b);
+      }
+      const int nh = get<int>(p);
+      for (int k = 0; k < nh; ++k) {
+        const int64_t ga = get<int64_t>(p), gb = get<int64_t>(p);
+        const V3 s = get<V3>(p);
+        hist.emplace(PairKey(ga, gb), s);
+      }
+    }
+  }
+  std::unordered_map<int64_t, int> index;
+  index.reserve(2 * (size_t)P_.nlocal + 16);
+  for (int i = 0; i < P_.nlocal; ++i) index.emplace(P_.gid[i], i);
+  bonds_.prune(index);
+  for (int i = 0; i < P_.nlocal; ++i) P_.x0[i] = P_.x[i];
+  PetscLogEventEnd(ev.migrate, 0, 0, 0, 0);
+
+  PetscLogEventBegin(ev.halo, 0, 0, 0, 0);
+  ex_.buildHalo(P_, halo_);
+  PetscLogEventEnd(ev.halo, 0, 0, 0, 0);
+
+  PetscLogEventBegin(ev.neighbour, 0, 0, 0, 0);
+  for (int g = P_.nlocal; g < P_.size(); ++g) index.emplace(P_.gid[g], g);
+  bonds_.resolve(P_, index);
+  bonds_.buildGather(P_);
+  if (cfg_.contacts) pairs_.build(P_, skin_, cfg_.bonds ? &bonds_ : nullptr, hist);
+  PetscLogEventEnd(ev.neighbour, 0, 0, 0, 0);
+  ++rebuilds_;
+  sinceRebuild_ = 0;
+  brokeSinceRebuild_ = false;
+  if (cfg_.checkCounts) checkCounts();
+}
+
+void DemSystem::checkCounts() {
+  long l[3] = {P_.nlocal, bonds_.ownedIntact(P_), brokenOwnedSinceCheck_}, g[3];
+  MPI_Allreduce(l, g, 3, MPI_LONG, MPI_SUM, dec_.comm());
+  brokenOwnedSinceCheck_ = 0;
+  expectBonds_ -= g[2];
+  if (g[0] != expectParticles_ || g[1] != expectBonds_)
+    throw std::runtime_error("DEM exchange check failed at step " + std::to_string(step_) + ": " +
+                             std::to_string(g[0]) + " particles (expected " + std::to_string(expectParticles_) + "), " +
+                             std::to_string(g[1]) + " bonds (expected " + std::to_string(expectBonds_) + ")");
+}
+
+void DemSystem::step() {
+  if (!setUp_) throw std::logic_error("DemSystem::step before setup");
+  const Events &ev = events();
+  if (cfg_.motion) {
+    PetscLogEventBegin(ev.integrate, 0, 0, 0, 0);
+    integrateFirst();
+    PetscLogEventEnd(ev.integrate, 0, 0, 0, 0);
+  }
+  ++sinceRebuild_;
+  double l[2] = {maxDisp2_, brokeSinceRebuild_ ? 1.0 : 0.0}, g[2];
+  MPI_Allreduce(l, g, 2, MPI_DOUBLE, MPI_MAX, dec_.comm());
+  const double half = 0.5 * skin_;
+  if (g[0] > half * half || g[1] > 0 || (cfg_.rebuildEvery > 0 && sinceRebuild_ >= cfg_.rebuildEvery)) {
+    rebuild();
+  } else {
+    PetscLogEventBegin(ev.halo, 0, 0, 0, 0);
+    ex_.forward(P_);
+    PetscLogEventEnd(ev.halo, 0, 0, 0, 0);
+  }
+  computeForces(dt_);
+  if (cfg_.motion) {
+    PetscLogEventBegin(ev.integrate, 0, 0, 0, 0);
+    integrateSecond();
+    PetscLogEventEnd(ev.integrate, 0, 0, 0, 0);
+  }
+  ++step_;
+  time_ += dt_;
+}
+
+void DemSystem::computeForces(double dt) {
+  const Events &ev = events();
+  PetscLogEventBegin(ev.forces, 0, 0, 0, 0);
+  for (auto &h : hooks_) h(*this);
+  const int nl = P_.nlocal;
+  if (cfg_.bonds) {
+    for (Bond &b : bonds_.bonds) {
+      if (b.broken) continue;
+      if (updateBond(b, P_, mi_, cfg_.bond, dt, cfg_.breakage)) {
+        brokeSinceRebuild_ = true;
+        if (b.ia < nl) {
+          ++brokenOwnedSinceCheck_;
+          broken_.push_back({b.ga, b.gb, step_ + 1});
+        }
+      }
+    }
+  }
+  if (cfg_.contacts) pairs_.compute(P_, mi_, law_, dt);
+  const Bond *bd = bonds_.bonds.data();
+  const int *bs = bonds_.start.data(), *be = bonds_.entry.data();
+  const int *cs = pairs_.start.data(), *ce = pairs_.entry.data();
+  const V3 *cF = pairs_.Fb.data(), *cTa = pairs_.Ta.data(), *cTb = pairs_.Tb.data();
+  const int nwall = (int)wallDim_.size();
+  const double alpha = cfg_.dampingCoefficient;
+  for (int i = 0; i < nl; ++i) {
+    V3 F{}, T{};
+    if (cfg_.bonds)
+      for (int e = bs[i]; e < bs[i + 1]; ++e) {
+        const Bond &b = bd[be[e] >> 1];
+        if (be[e] & 1) { F += b.Fb; T += b.Tb; }
+        else { F -= b.Fb; T += b.Ta; }
+      }
+    if (cfg_.contacts) {
+      for (int e = cs[i]; e < cs[i + 1]; ++e) {
+        const int k = ce[e] >> 1;
+        if (ce[e] & 1) { F += cF[k]; T += cTb[k]; }
+        else { F -= cF[k]; T += cTa[k]; }
+      }
+      for (int wl = 0; wl < nwall; ++wl) {
+        const int d = wallDim_[wl];
+        const double gap = wallSide_[wl] ? dec_.length()[d] - P_.x[i][d] : P_.x[i][d];
+        V3 &s = *reinterpret_cast<V3 *>(&P_.wallShear[((size_t)i * nwall + wl) * 3]);
+        const double delta = P_.r[i] - gap;
+        if (delta <= 0) { s = V3{}; continue; }
+        V3 n{};
+        n[d] = wallSide_[wl] ? -1.0 : 1.0; // from the wall into the particle
+        const V3 arm = (-(P_.r[i] - delta)) * n;
+        const V3 vrel = P_.v[i] + cross(P_.w[i], arm);
+        const V3 Fw = law_.force(n, delta, P_.r[i], P_.m[i], vrel, s, dt);
+        F += Fw;
+        T += cross(arm, Fw);
+      }
+    }
+    F += P_.fext[i];
+    if (cfg_.gravity) F += P_.m[i] * cfg_.gravityAccel;
+    if (cfg_.damping) {
+      // Potyondy-Cundall local damping: opposes the velocity, scales with the unbalanced force.
+      for (int c = 0; c < 3; ++c) {
+        F[c] -= alpha * std::fabs(F[c]) * sgn(P_.v[i][c]);
+        T[c] -= alpha * std::fabs(T[c]) * sgn(P_.w[i][c]);
+      }
+    }
+    P_.f[i] = F;
+    P_.t[i] = T;
+  }
+  PetscLogEventEnd(ev.forces, 0, 0, 0, 0);
+}
+
+void DemSystem::integrateFirst() {
+  const int nl = P_.nlocal;
+  const double h = 0.5 * dt_;
+  double md2 = 0;
+  for (int i = 0; i < nl; ++i) {
+    const uint8_t fl = P_.flags[i];
+    V3 &v = P_.v[i];
+    if (fl & Prescribed) v = P_.vpres[i];
+    else {
+      const double im = h / P_.m[i];
+      for (int c = 0; c < 3; ++c) v[c] = (fl & (1 << c)) ? 0.0 : v[c] + im * P_.f[i][c];
+    }
+    P_.x[i] += dt_ * v;
+    V3 &w = P_.w[i];
+    if (fl & FixRot) w = V3{};
+    else {
+      w += (h / P_.inertia[i]) * P_.t[i];
+      const double wn = norm(w);
+      if (wn > 0) {
+        // Orientation: q <- exp(w dt / 2) q (space-frame spin).
+        const double th = 0.5 * wn * dt_, s = std::sin(th) / wn;
+        const double dw = std::cos(th), dx = s * w.x, dy = s * w.y, dz = s * w.z;
+        Quat &q = P_.q[i];
+        const Quat o = q;
+        q[0] = dw * o[0] - dx * o[1] - dy * o[2] - dz * o[3];
+        q[1] = dw * o[1] + dx * o[0] + dy * o[3] - dz * o[2];
+        q[2] = dw * o[2] - dx * o[3] + dy * o[0] + dz * o[1];
+        q[3] = dw * o[3] + dx * o[2] - dy * o[1] + dz * o[0];
+        const double qn = 1.0 / std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+        for (double &c : q) c *= qn;
+      }
+    }
+    md2 = std::max(md2, norm2(P_.x[i] - P_.x0[i]));
+  }
+  maxDisp2_ = md2;
+}
+
+void DemSystem::integrateSecond() {
+  const int nl = P_.nlocal;
+  const double h = 0.5 * dt_;
+  for (int i = 0; i < nl; ++i) {
+    const uint8_t fl = P_.flags[i];
+    if (!(fl & Prescribed)) {
+      const double im = h / P_.m[i];
+      V3 &v = P_.v[i];
+      for (int c = 0; c < 3; ++c) v[c] = (fl & (1 << c)) ? 0.0 : v[c] + im * P_.f[i][c];
+    }
+    if (!(fl & FixRot)) P_.w[i] += (h / P_.inertia[i]) * P_.t[i];
+  }
+}
+
+double DemSystem::computeCriticalTimeStep() const {
+  double dtc = 1e300;
+  const int nl = P_.nlocal;
+  const BondParams &bp = cfg_.bond;
+  if (cfg_.bonds)
+    for (int i = 0; i < nl; ++i) {
+      double Kt = 0, Kr = 0;
+      for (int e = bonds_.start[i]; e < bonds_.start[i + 1]; ++e) {
+        const Bond &b = bonds_.bonds[bonds_.entry[e] >> 1];
+        if (b.broken) continue;
+        const BondGeometry g(b.R);
+        const double len = norm(mi_.delta(P_.x[b.ia], P_.x[b.ib]));
+        const double ri = P_.r[i], rj = (bonds_.entry[e] & 1) ? P_.r[b.ia] : P_.r[b.ib];
+        const double arm = len * ri / (ri + rj);
+        Kt += std::max(bp.normalStiffness, bp.shearStiffness) * g.A;
+        Kr += bp.shearStiffness * g.A * arm * arm + std::max(bp.normalStiffness * g.I, bp.shearStiffness * g.J);
+      }
+      if (Kt > 0) dtc = std::min({dtc, std::sqrt(P_.m[i] / Kt), std::sqrt(P_.inertia[i] / Kr)});
+    }
+  if (cfg_.contacts)
+    for (int i = 0; i < nl; ++i) {
+      if (cfg_.contact.model == ContactModel::HertzMindlin) {
+        const double rho = P_.m[i] / (4.0 / 3.0 * M_PI * std::pow(P_.r[i], 3));
+        const double nu = cfg_.contact.poissonRatio, G = cfg_.contact.youngsModulus / (2 * (1 + nu));
+        dtc = std::min(dtc, M_PI * P_.r[i] * std::sqrt(rho / G) / (0.1631 * nu + 0.8766));
+      } else {
+        const double k = std::max(law_.kn, law_.kt);
+        dtc = std::min(dtc, std::sqrt(0.5 * P_.m[i] / k));
+      }
+    }
+  double g;
+  MPI_Allreduce(&dtc, &g, 1, MPI_DOUBLE, MPI_MIN, dec_.comm());
+  return g;
+}
+
+Energies DemSystem::energies() const {
+  double l[3] = {0, 0, 0}, g[3];
+  for (int i = 0; i < P_.nlocal; ++i) {
+    l[0] += 0.5 * P_.m[i] * norm2(P_.v[i]);
+    l[1] += 0.5 * P_.inertia[i] * norm2(P_.w[i]);
+  }
+  if (cfg_.bonds)
+    for (const Bond &b : bonds_.bonds)
+      if (!b.broken && b.ia < P_.nlocal) l[2] += bondEnergy(b, cfg_.bond);
+  MPI_Allreduce(l, g, 3, MPI_DOUBLE, MPI_SUM, dec_.comm());
+  return {g[0], g[1], g[2]};
+}
+
+GlobalCounts DemSystem::counts() const {
+  long l[2] = {P_.nlocal, bonds_.ownedIntact(P_)}, g[2];
+  MPI_Allreduce(l, g, 2, MPI_LONG, MPI_SUM, dec_.comm());
+  return {g[0], g[1]};
+}
+
+double DemSystem::maxSpeed() const {
+  double l = 0, g;
+  for (int i = 0; i < P_.nlocal; ++i) l = std::max(l, norm2(P_.v[i]));
+  MPI_Allreduce(&l, &g, 1, MPI_DOUBLE, MPI_MAX, dec_.comm());
+  return std::sqrt(g);
+}
+
+std::vector<ParticleState> DemSystem::gatherState(int root) const {
+  MPI_Comm comm = dec_.comm();
+  std::vector<ParticleState> mine(P_.nlocal);
+  for (int i = 0; i < P_.nlocal; ++i) mine[i] = {P_.gid[i], P_.x[i], P_.v[i], P_.w[i], P_.f[i]};
+  const int bytes = (int)(mine.size() * sizeof(ParticleState));
+  std::vector<int> counts(dec_.size()), displs(dec_.size());
+  MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm);
+  std::vector<ParticleState> all;
+  if (dec_.rank() == root) {
+    int tot = 0;
+    for (int r = 0; r < dec_.size(); ++r) { displs[r] = tot; tot += counts[r]; }
+    all.resize(tot / sizeof(ParticleState));
+  }
+  MPI_Gatherv(mine.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, root, comm);
+  std::sort(all.begin(), all.end(), [](const ParticleState &a, const ParticleState &b) { return a.gid < b.gid; });
+  return all;
+}
+
+std::vector<BrokenBondEvent> DemSystem::gatherBroken(int root) const {
+  MPI_Comm comm = dec_.comm();
+  const int bytes = (int)(broken_.size() * sizeof(BrokenBondEvent));
+  std::vector<int> counts(dec_.size()), displs(dec_.size());
+  MPI_Gather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm);
+  std::vector<BrokenBondEvent> all;
+  if (dec_.rank() == root) {
+    int tot = 0;
+    for (int r = 0; r < dec_.size(); ++r) { displs[r] = tot; tot += counts[r]; }
+    all.resize(tot / sizeof(BrokenBondEvent));
+  }
+  MPI_Gatherv(broken_.data(), bytes, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, root, comm);
+  std::sort(all.begin(), all.end(), [](const BrokenBondEvent &a, const BrokenBondEvent &b) {
+    return std::tie(a.step, a.ga, a.gb) < std::tie(b.step, b.ga, b.gb);
+  });
+  return all;
+}
+
+} // namespace dem

@@ -1,0 +1,121 @@
+#pragma once
+// A DEM system distributed on the shared Decomposition: particles, parallel
+// bonds, contacts, velocity-Verlet integration, migration and ghost halo.
+//
+// Step (velocity Verlet, as LAMMPS/LIGGGHTS):
+//   1. v += dt/2 F/m, w += dt/2 T/I; x += dt v; orientation turned by w dt
+//   2. if any particle moved more than skin/2 since the last rebuild, or a bond
+//      broke: migrate (wrap, send to owner), rebuild halo, bonds, pair lists;
+//      otherwise refresh ghost x, v, w
+//   3. forces at x^{n+1} with half-step velocities (bond and shear increments
+//      are exactly x^{n+1} - x^n): bonds, contacts, walls, external, gravity,
+//      local damping
+//   4. v += dt/2 F/m, w += dt/2 T/I
+// Every force piece is summed per particle in partner-gid order, so a run on
+// any number of ranks is bitwise identical to the serial run.
+#include "dem/BondStore.h"
+#include "dem/ContactLaw.h"
+#include "dem/ContactList.h"
+#include "dem/Exchange.h"
+#include "dem/MinImage.h"
+#include "dem/Params.h"
+#include "dem/Particles.h"
+#include "dem/TimeStep.h"
+#include "mesh/Decomposition.h"
+#include <functional>
+#include <vector>
+
+namespace dem {
+
+struct Energies {
+  double kinetic = 0, rotational = 0, bond = 0;
+  double total() const { return kinetic + rotational + bond; }
+};
+
+struct GlobalCounts {
+  long particles = 0, bonds = 0;
+};
+
+struct ParticleState {
+  int64_t gid;
+  V3 x, v, w, f;
+};
+
+struct BrokenBondEvent {
+  int64_t ga, gb;
+  long step;
+};
+
+class DemSystem {
+public:
+  DemSystem(const mesh::Decomposition &decomp, const DemConfig &cfg);
+
+  // --- set-up (collective calls only where noted) ---
+  // Stores the particle if this rank owns its position; returns whether it did.
+  bool addParticle(const ParticleInit &p);
+  // Stores the bond if either end is owned here (give both ends' positions, radii).
+  void addBond(int64_t ga, V3 xa, double ra, int64_t gb, V3 xb, double rb);
+  // Collective: exchange, lists, initial forces, time step (requestedDt <= 0:
+  // safety * critical; above critical: std::invalid_argument naming -dem_dt).
+  void setup(double requestedDt = 0);
+
+  // --- running (collective) ---
+  void step();
+  void run(long nsteps) { for (long s = 0; s < nsteps; ++s) step(); }
+  // Called every step before the forces are summed (e.g. fluid drag writing fext).
+  void addForceHook(std::function<void(DemSystem &)> hook) { hooks_.push_back(std::move(hook)); }
+
+  // --- access ---
+  Particles &particles() { return P_; }
+  const Particles &particles() const { return P_; }
+  int nLocal() const { return P_.nlocal; }
+  const std::vector<Bond> &bonds() const { return bonds_.bonds; }
+  const DemConfig &config() const { return cfg_; }
+  const mesh::Decomposition &decomposition() const { return dec_; }
+  double timeStep() const { return dt_; }
+  double criticalTimeStep() const { return dtCrit_; }
+  long stepCount() const { return step_; }
+  double time() const { return time_; }
+  double haloWidth() const { return halo_; }
+  double skin() const { return skin_; }
+  long rebuilds() const { return rebuilds_; }
+  // Bonds owned here (lower-gid end local) that broke, with the step.
+  const std::vector<BrokenBondEvent> &brokenBonds() const { return broken_; }
+
+  // --- diagnostics (collective) ---
+  Energies energies() const;
+  GlobalCounts counts() const;
+  // All particles, sorted by gid, on `root` (empty elsewhere). Tests/output only.
+  std::vector<ParticleState> gatherState(int root = 0) const;
+  // All broken-bond events on `root`, sorted by (step, ga, gb).
+  std::vector<BrokenBondEvent> gatherBroken(int root = 0) const;
+  // Maximum speed over all particles (collective).
+  double maxSpeed() const;
+
+private:
+  const mesh::Decomposition &dec_;
+  DemConfig cfg_;
+  MinImage mi_;
+  ContactLaw law_;
+  Particles P_;
+  BondStore bonds_;
+  ContactList pairs_;
+  Exchange ex_;
+  std::vector<std::function<void(DemSystem &)>> hooks_;
+  std::vector<int> wallDim_, wallSide_; // enabled walls
+  double dt_ = 0, dtCrit_ = 0, skin_ = 0, halo_ = 0, rmax_ = 0, maxBondLen_ = 0;
+  long step_ = 0, rebuilds_ = 0, sinceRebuild_ = 0;
+  double time_ = 0, maxDisp2_ = 0;
+  bool brokeSinceRebuild_ = false, setUp_ = false;
+  long expectParticles_ = 0, expectBonds_ = 0, brokenOwnedSinceCheck_ = 0;
+  std::vector<BrokenBondEvent> broken_;
+
+  void rebuild();
+  void computeForces(double dt);
+  void integrateFirst();
+  void integrateSecond();
+  double computeCriticalTimeStep() const;
+  void checkCounts();
+};
+
+} // namespace dem

@@ -1,0 +1,100 @@
+#include "dem/FibreBuilder.h"
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+namespace dem {
+
+int spheresPerFibre(const FibreSpec &f) {
+  if (!(f.diameter > 0) || !(f.spacingRatio > 0)) throw std::invalid_argument("fibre diameter and spacing must be positive");
+  const int n = (int)std::lround((f.length - f.diameter) / (f.spacingRatio * f.diameter)) + 1;
+  return std::max(2, n);
+}
+
+BundleLayout layoutBundle(const FibreSpec &f, const BundleSpec &b) {
+  const double d = f.diameter, T = b.thickness, Ly = b.domain[1];
+  if (!(b.porosity > 0 && b.porosity < 1)) throw std::invalid_argument("-fibre_porosity must lie in (0, 1)");
+  if (!(T > 0) || T > b.domain[0]) throw std::invalid_argument("-bundle_thickness must be positive and fit in the domain");
+  BundleLayout L;
+  L.spheresPerFibre = spheresPerFibre(f);
+  L.spacing = f.spacingRatio * d;
+  const double section = M_PI * d * d / 4;
+  const double phi = 1 - b.porosity;
+  const double nTarget = phi * T * Ly / section;
+  const double x0 = 0.5 * (b.domain[0] - T);
+  if (b.arrangement == Arrangement::Random) {
+    const long n = std::lround(nTarget);
+    std::mt19937_64 rng(b.seed);
+    std::uniform_real_distribution<double> ux(x0 + 0.5 * d, x0 + T - 0.5 * d), uy(0, Ly);
+    const double dmin2 = d * d * (1 + 1e-6);
+    long attempts = 0;
+    while ((long)L.centres.size() < n) {
+      if (++attempts > 2000 * (n + 10))
+        throw std::invalid_argument("random fibre arrangement cannot place " + std::to_string(n) +
+                                    " non-overlapping fibres: -fibre_porosity too low for -fibre_arrangement random");
+      const double x = ux(rng), y = uy(rng);
+      bool ok = true;
+      for (const auto &c : L.centres) {
+        double dy = y - c[1];
+        if (b.periodicY) dy -= Ly * std::round(dy / Ly);
+        const double dx = x - c[0];
+        if (dx * dx + dy * dy < dmin2) { ok = false; break; }
+      }
+      if (ok) L.centres.push_back({x, y});
+    }
+  } else {
+    const bool hex = b.arrangement == Arrangement::Hexagonal;
+    // Ideal pitch from the cell area per fibre, then integer counts that tile T x Ly.
+    const double cell = section / phi;
+    const double a = hex ? std::sqrt(cell * 2 / std::sqrt(3.0)) : std::sqrt(cell);
+    const int ny = std::max(1, (int)std::lround(Ly / a));
+    const int nx = std::max(1, (int)std::lround(nTarget / ny));
+    const double ax = T / nx, ay = Ly / ny;
+    const double nearest = hex ? std::min(ay, std::sqrt(ax * ax + 0.25 * ay * ay)) : std::min(ax, ay);
+    if (nearest < d * (1 - 1e-12))
+      throw std::invalid_argument("fibres would overlap (pitch " + std::to_string(nearest) + " m < d): -fibre_porosity " +
+                                  std::to_string(b.porosity) + " too low for this arrangement");
+    for (int i = 0; i < nx; ++i)
+      for (int j = 0; j < ny; ++j) {
+        double y = (j + 0.5) * ay + (hex && (i % 2) ? 0.5 * ay : 0.0);
+        if (y >= Ly) y -= Ly;
+        L.centres.push_back({x0 + (i + 0.5) * ax, y});
+      }
+    L.rows = nx;
+    L.columns = ny;
+  }
+  L.porosity = 1 - (double)L.centres.size() * section / (T * Ly);
+  return L;
+}
+
+int addFibre(DemSystem &sys, const FibreSpec &f, double x, double y, double zBase, int64_t gidOffset, int fibreId,
+             const SphereHook &hook) {
+  const int n = spheresPerFibre(f);
+  const double r = 0.5 * f.diameter, s = f.spacingRatio * f.diameter;
+  const int nc = std::max(0, f.clampedSpheres);
+  auto pos = [&](int k) { return V3{x, y, zBase + r + k * s}; };
+  for (int k = 0; k < n; ++k) {
+    ParticleInit p;
+    p.gid = gidOffset + k;
+    p.fibre = fibreId;
+    p.x = pos(k);
+    p.radius = r;
+    p.density = f.density;
+    const bool bottom = k < nc, top = k >= n - nc;
+    if ((f.ends != EndCondition::Free && bottom) || (f.ends == EndCondition::BothFixed && top)) p.flags = Clamped;
+    if (hook) hook(k, n, p);
+    sys.addParticle(p);
+  }
+  for (int k = 0; k + 1 < n; ++k) sys.addBond(gidOffset + k, pos(k), r, gidOffset + k + 1, pos(k + 1), r);
+  return n;
+}
+
+long addBundle(DemSystem &sys, const FibreSpec &f, const BundleLayout &layout, double zBase) {
+  const int n = spheresPerFibre(f);
+  for (size_t i = 0; i < layout.centres.size(); ++i)
+    addFibre(sys, f, layout.centres[i][0], layout.centres[i][1], zBase, (int64_t)i * n, (int)i);
+  return (long)layout.centres.size() * n;
+}
+
+} // namespace dem

@@ -1,0 +1,102 @@
+#include "dem/TensionTest.h"
+#include "dem/Decompose.h"
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace dem {
+
+TensionResult runTension(MPI_Comm comm, const TensionParams &p) {
+  int size;
+  MPI_Comm_size(comm, &size);
+  TensionResult res;
+  const FibreSpec &f = p.fibre;
+  const int n = spheresPerFibre(f);
+  const int g = std::max(1, p.gripSpheres);
+  if (n < 2 * g + 1) throw std::invalid_argument("tension test: fibre too short for its grips");
+  const double d = f.diameter, s = f.spacingRatio * d;
+  res.gaugeLength = (n - 2 * g + 1) * s;
+  res.area = M_PI * d * d / 4;
+  res.expectedModulus = p.bond.normalStiffness * s;
+  const double sigmaT = p.bond.tensileStrength;
+  const double breakStrain = std::isfinite(sigmaT) && sigmaT < 1e299 ? sigmaT / res.expectedModulus : 0.0;
+  double maxStrain = p.maxStrain > 0 ? p.maxStrain : (breakStrain > 0 ? 3 * breakStrain : 0.01);
+  // Axial wave speed of the chain: one bond per sphere mass.
+  const double m = sphereMass(0.5 * d, f.density);
+  const double kAxial = p.bond.normalStiffness * M_PI * std::pow(p.bond.radiusRatio * 0.5 * d, 2);
+  const double c = s * std::sqrt(kAxial / m);
+  const double refStrain = breakStrain > 0 ? breakStrain : maxStrain;
+  res.strainRate = p.strainRate > 0 ? p.strainRate : refStrain / (p.transitsToBreak * res.gaugeLength / c);
+  const double vPull = res.strainRate * res.gaugeLength;
+
+  const double zTop = (n - 1) * s * (1 + 2 * maxStrain) + 2 * d;
+  const mesh::Vec3 box{4 * d, 4 * d, zTop};
+  auto dec = decompose(comm, box, {false, false, false}, {4, 4, std::max(n, 4 * size)}, {1, 1, size});
+  DemConfig cfg;
+  cfg.bonds = true;
+  cfg.breakage = true;
+  cfg.damping = p.damping;
+  cfg.dampingCoefficient = p.dampingCoefficient;
+  cfg.bond = p.bond;
+  cfg.dtSafety = p.dtSafety;
+  DemSystem sys(dec, cfg);
+  FibreSpec fs = f;
+  fs.ends = EndCondition::Free;
+  addFibre(sys, fs, 2 * d, 2 * d, 0.0, 0, 0, [&](int k, int nn, ParticleInit &q) {
+    if (k < g) q.flags = Clamped;
+    if (k >= nn - g) {
+      q.flags = Prescribed | FixRot;
+      q.vpres = {0, 0, vPull};
+    }
+  });
+  sys.setup(p.dt);
+  res.dt = sys.timeStep();
+  res.criticalDt = sys.criticalTimeStep();
+
+  auto reaction = [&]() {
+    // Axial force the fixed grip takes (positive in tension).
+    double l = 0, gsum;
+    const Particles &P = sys.particles();
+    for (int i = 0; i < P.nlocal; ++i)
+      if (P.gid[i] < g) l += P.f[i].z;
+    MPI_Allreduce(&l, &gsum, 1, MPI_DOUBLE, MPI_SUM, comm);
+    return gsum;
+  };
+  const double sampleStrain = refStrain / std::max(1, p.samples);
+  const long sampleEvery = std::max(1L, (long)std::lround(sampleStrain / (res.strainRate * res.dt)));
+  const long maxSteps = (long)std::ceil(maxStrain / (res.strainRate * res.dt));
+  long stopAt = maxSteps;
+  for (long st = 1; st <= stopAt; ++st) {
+    sys.step();
+    if (!res.broke) {
+      int b = sys.brokenBonds().empty() ? 0 : 1, gb;
+      MPI_Allreduce(&b, &gb, 1, MPI_INT, MPI_MAX, comm);
+      if (gb) {
+        res.broke = true;
+        res.breakStep = st;
+        res.strainAtBreak = res.strainRate * sys.time();
+        stopAt = std::min(maxSteps, st + (long)std::ceil(p.postBreakStrain * res.strainAtBreak / (res.strainRate * res.dt)));
+      }
+    }
+    if (st % sampleEvery == 0 || st == stopAt || st == res.breakStep || st + 1 == res.breakStep) {
+      const double stress = reaction() / res.area;
+      res.curve.push_back({res.strainRate * sys.time(), stress});
+    }
+  }
+  res.steps = stopAt;
+  for (const auto &c2 : res.curve) res.tensileStrength = std::max(res.tensileStrength, c2.stress);
+  res.stressAfterBreak = res.curve.empty() ? 0 : res.curve.back().stress;
+  // Modulus: least squares over the loading branch between 10 % and 90 % of the peak.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int cnt = 0;
+  for (const auto &c2 : res.curve) {
+    if (res.broke && c2.strain >= res.strainAtBreak) break;
+    if (c2.stress < 0.1 * res.tensileStrength || c2.stress > 0.9 * res.tensileStrength) continue;
+    sx += c2.strain; sy += c2.stress; sxx += c2.strain * c2.strain; sxy += c2.strain * c2.stress;
+    ++cnt;
+  }
+  if (cnt >= 2) res.youngsModulus = (cnt * sxy - sx * sy) / (cnt * sxx - sx * sx);
+  return res;
+}
+
+} // namespace dem

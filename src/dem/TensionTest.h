@@ -1,0 +1,50 @@
+#pragma once
+// Tension test (seed Fig. 1): one fibre along z, bottom grip fixed, top grip
+// pulled at a constant strain rate until a bond breaks, no fluid.
+//   gauge length L0 = centre distance between the innermost grip spheres
+//   strain  = (displacement of the top grip) / L0
+//   stress  = F / (pi d^2 / 4), F = axial reaction at the fixed grip
+//   (with lambda = 1 the fibre section equals the bond area pi R^2)
+// Expected: linear response with E = k_bn L_b, brittle failure at sigma_t.
+#include "dem/FibreBuilder.h"
+#include "dem/Params.h"
+#include <mpi.h>
+#include <vector>
+
+namespace dem {
+
+struct TensionParams {
+  FibreSpec fibre;          // geometry and density (fibre.ends is ignored)
+  BondParams bond;          // stiffness, lambda, strengths
+  double strainRate = 0;    // 1/s; <= 0: quasi-static auto (break after ~transitsToBreak axial wave transits)
+  double transitsToBreak = 200;
+  double maxStrain = 0;     // stop if unbroken; <= 0: 3x the expected break strain (0.01 if unbreakable)
+  double postBreakStrain = 0.25; // keep pulling for this fraction of the break strain after failure
+  int gripSpheres = 1;      // spheres held at each end
+  bool damping = true;      // local damping (quasi-static pull)
+  double dampingCoefficient = 0.7;
+  double dt = 0;            // <= 0: dtSafety * critical
+  double dtSafety = 0.2;
+  int samples = 400;        // stress-strain samples up to the expected break strain
+};
+
+struct StressStrainSample {
+  double strain, stress;
+};
+
+struct TensionResult {
+  std::vector<StressStrainSample> curve;
+  double youngsModulus = 0;   // least-squares slope over 10..90 % of the peak stress
+  double tensileStrength = 0; // peak stress
+  double strainAtBreak = 0;   // strain at the step the first bond broke
+  double stressAfterBreak = 0; // stress at the end of the run
+  bool broke = false;
+  long breakStep = -1, steps = 0;
+  double expectedModulus = 0; // k_bn L_b
+  double gaugeLength = 0, area = 0, dt = 0, criticalDt = 0, strainRate = 0;
+};
+
+// Collective on comm; the fibre is split along z over the ranks.
+TensionResult runTension(MPI_Comm comm, const TensionParams &p);
+
+} // namespace dem
