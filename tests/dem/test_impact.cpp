@@ -88,10 +88,10 @@ int main(int argc, char **argv) {
 
     hz.restitution = 1.0;
     Impact e1 = impact(hz, v, dt, false);
-    demtest::checkRel("Hertz elastic pair: contact duration", e1.duration, tPair, 5e-3);
+    demtest::checkRel("Hertz elastic pair: contact duration", e1.duration, tPair, 2e-3);
     demtest::checkRel("Hertz elastic pair: restitution", e1.restitution, 1.0, 1e-4);
     Impact w1 = impact(hz, v, dt, true);
-    demtest::checkRel("Hertz elastic wall: contact duration", w1.duration, tWall, 5e-3);
+    demtest::checkRel("Hertz elastic wall: contact duration", w1.duration, tWall, 2e-3);
     for (double e : {0.5, 0.9}) {
       hz.restitution = e;
       Impact ed = impact(hz, v, dt, false);
@@ -100,12 +100,12 @@ int main(int argc, char **argv) {
       demtest::checkRel(lbl, ed.restitution, e, 1e-2);
       Impact ew = impact(hz, v, dt, true);
       std::snprintf(lbl, sizeof lbl, "Hertz wall e=%.1f: restitution", e);
-      demtest::checkRel(lbl, ew.restitution, e, 1e-2);
+      demtest::checkRel(lbl, ew.restitution, e, 1e-3);
     }
     // Velocity independence of e for the Tsuji-form damping.
     hz.restitution = 0.5;
     Impact slow = impact(hz, v / 10, dt, false);
-    demtest::checkRel("Hertz pair e=0.5 at v/10: restitution", slow.restitution, 0.5, 1e-2);
+    demtest::checkRel("Hertz pair e=0.5 at v/10: restitution", slow.restitution, 0.5, 1e-3);
 
     ContactParams lin;
     lin.model = ContactModel::LinearSpringDashpot;
