@@ -1,1 +1,6 @@
-
+# Application tests: the executable as a user runs it.
+foreach(np 1 2)
+  add_test(NAME app_bad_input_np${np} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh ${np})
+  set_tests_properties(app_bad_input_np${np} PROPERTIES TIMEOUT 300 LABELS "app;np${np}"
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+endforeach()

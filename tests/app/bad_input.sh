@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Every bad input is refused: non-zero exit, one line naming the option, and no
+# summary.json. A valid run is the control: it must succeed and write one.
+set -u
+exe=${FIBREPERM_EXE:?}
+src=${FIBREPERM_SOURCE_DIR:?}
+np=${1:-1}
+run() { mpirun --oversubscribe -n "$np" "$exe" "$@"; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0; pass=0
+expect_refused() { # expect_refused "<text the error must contain>" args...
+  local want=$1; shift
+  local out="$work/o$RANDOM"
+  run -options_file "$src/input/permeability.opts" -output_dir "$out" "$@" >"$work/stdout" 2>"$work/stderr"
+  local rc=$?
+  if [ $rc -ne 0 ] && grep -q -- "$want" "$work/stderr" && [ ! -e "$out/summary.json" ] && [ "$(grep -c 'fibreperm: error' "$work/stderr")" -eq 1 ]; then
+    pass=$((pass+1)); echo "PASS refused ($*): $(grep 'fibreperm: error' "$work/stderr")"
+  else
+    fail=$((fail+1)); echo "FAIL ($*): rc=$rc, wanted '$want'"; cat "$work/stderr" | head -5
+  fi
+}
+expect_refused "-fluid_viscosty" -fluid_viscosty 2e-3
+expect_refused "-scene" -scene permeabilty
+expect_refused "-fluid_viscosity" -fluid_viscosity 0
+expect_refused "-fluid_viscosity" -fluid_viscosity -1e-3
+expect_refused "-fluid_density" -fluid_density 0
+expect_refused "-fibre_porosity" -fibre_porosity 1.2
+expect_refused "-fibre_porosity" -fibre_porosity 0
+expect_refused "-da_grid_x" -da_grid_x 0
+expect_refused "-da_grid_y" -da_grid_y -4
+expect_refused "-pressure_pc_mg_levels" -pressure_pc_type mg -pressure_pc_mg_levels 4
+expect_refused "-domain_size" -domain_size 0.015,-1,0.0008
+expect_refused "-domain_size" -bundle_thickness 0.02
+expect_refused "needs effect 'bonds'" -effects breakage
+expect_refused "unknown effect" -effects dragg
+expect_refused "-boundary_y" -boundary_y sticky
+expect_refused "-pressure_ksp_rtoll" -pressure_ksp_rtoll 1e-3
+# missing options file
+out="$work/missing"
+mpirun --oversubscribe -n "$np" "$exe" -options_file "$work/nope.opts" -output_dir "$out" >"$work/stdout" 2>"$work/stderr"
+if [ $? -ne 0 ] && grep -q -- "-options_file" "$work/stderr" && [ ! -e "$out/summary.json" ]; then
+  pass=$((pass+1)); echo "PASS refused missing options file: $(head -1 "$work/stderr")"
+else
+  fail=$((fail+1)); echo "FAIL missing options file not refused"
+fi
+# control: the same file without a bad option succeeds and writes a converged summary
+out="$work/good"
+if run -options_file "$src/input/permeability.opts" -output_dir "$out" >"$work/stdout" 2>"$work/stderr" \
+   && grep -q '"converged": true' "$out/summary.json"; then
+  pass=$((pass+1)); echo "PASS control run succeeded"
+else
+  fail=$((fail+1)); echo "FAIL control run"; cat "$work/stderr"
+fi
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
