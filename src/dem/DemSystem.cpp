@@ -140,6 +140,7 @@ void DemSystem::rebuild() {
     if (dest != me) {
       P_.pack(i, partBuf[dest]);
       ++npart[dest];
+      ++migrated_;
       departing[P_.gid[i]] = dest;
     } else {
       P_.moveLocal(keep++, i);

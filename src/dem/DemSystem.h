@@ -79,6 +79,8 @@ public:
   double haloWidth() const { return halo_; }
   double skin() const { return skin_; }
   long rebuilds() const { return rebuilds_; }
+  // Particles this rank sent to another owner so far.
+  long migrated() const { return migrated_; }
   // Bonds owned here (lower-gid end local) that broke, with the step.
   const std::vector<BrokenBondEvent> &brokenBonds() const { return broken_; }
 
@@ -104,7 +106,7 @@ private:
   std::vector<std::function<void(DemSystem &)>> hooks_;
   std::vector<int> wallDim_, wallSide_; // enabled walls
   double dt_ = 0, dtCrit_ = 0, skin_ = 0, halo_ = 0, rmax_ = 0, maxBondLen_ = 0;
-  long step_ = 0, rebuilds_ = 0, sinceRebuild_ = 0;
+  long step_ = 0, rebuilds_ = 0, sinceRebuild_ = 0, migrated_ = 0;
   double time_ = 0, maxDisp2_ = 0;
   bool brokeSinceRebuild_ = false, setUp_ = false;
   long expectParticles_ = 0, expectBonds_ = 0, brokenOwnedSinceCheck_ = 0;

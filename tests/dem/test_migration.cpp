@@ -12,7 +12,7 @@ using namespace dem;
 
 static const double L = 0.8e-3;
 
-static std::vector<ParticleState> run(MPI_Comm comm, long steps, long *rebuilds) {
+static std::vector<ParticleState> run(MPI_Comm comm, long steps, long *rebuilds, long *migrated) {
   auto dec = decompose(comm, {L, L, L}, {true, true, true}, {12, 12, 12});
   DemConfig cfg;
   cfg.bonds = false;
@@ -63,6 +63,8 @@ static std::vector<ParticleState> run(MPI_Comm comm, long steps, long *rebuilds)
     sys.step();
   }
   *rebuilds = sys.rebuilds();
+  long m = sys.migrated();
+  MPI_Allreduce(&m, migrated, 1, MPI_LONG, MPI_SUM, comm);
   return sys.gatherState(0);
 }
 
@@ -70,14 +72,15 @@ int main(int argc, char **argv) {
   PetscInitialize(&argc, &argv, nullptr, nullptr);
   {
     const long steps = 3000;
-    long rb = 0, rbSerial = 0;
-    auto par = run(PETSC_COMM_WORLD, steps, &rb);
+    long rb = 0, rbSerial = 0, mig = 0, migSerial = 0;
+    auto par = run(PETSC_COMM_WORLD, steps, &rb, &mig);
     int size;
     MPI_Comm_size(PETSC_COMM_WORLD, &size);
     if (demtest::rank() == 0) {
-      auto ser = run(PETSC_COMM_SELF, steps, &rbSerial);
+      auto ser = run(PETSC_COMM_SELF, steps, &rbSerial, &migSerial);
       const auto d = demtest::compareStates(par, ser, L);
-      std::printf("%d ranks, %zu particles, %ld rebuilds (serial %ld)\n", size, par.size(), rb, rbSerial);
+      std::printf("%d ranks, %zu particles, %ld rebuilds (serial %ld), %ld migrations between ranks\n", size, par.size(), rb, rbSerial, mig);
+      if (size > 1) demtest::checkLess("particles migrated between ranks", 50.0, (double)mig);
       demtest::checkTrue("all 400 particles present once", par.size() == 400 && d.sameIds);
       demtest::checkLess("max position difference / L vs serial", d.x, 1e-10);
       demtest::checkLess("max velocity difference / vmax vs serial", d.v, 1e-10);
