@@ -69,14 +69,22 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
   // Pressure drop across the zone: plane means interpolated to its two faces.
   auto pm = fvm::planeMeanPressure(*grid_, solver_->state());
   const double Lx = set_.grid.length[0], h = grid_->h(0);
-  auto pAt = [&](double x) {
-    if (x <= 0.5 * h) return fvm::inletPressure(pm) + (pm[0] - fvm::inletPressure(pm)) * x / (0.5 * h);
-    if (x >= Lx - 0.5 * h) return pm.back() * (Lx - x) / (0.5 * h); // outlet p = 0
-    const double s = x / h - 0.5;
-    const int i = std::min((int)std::floor(s), (int)pm.size() - 2);
-    return pm[i] + (s - i) * (pm[i + 1] - pm[i]);
-  };
-  const double dp = pAt(0.5 * (Lx - thickness_)) - pAt(0.5 * (Lx + thickness_));
+  // Each face value is extrapolated from the clear fluid on its own side (p is
+  // linear there), so the zone's steep gradient never leaks into the estimate.
+  const int nx = (int)pm.size();
+  const double xa = 0.5 * (Lx - thickness_), xb = 0.5 * (Lx + thickness_);
+  auto centre = [&](int i) { return (i + 0.5) * h; };
+  auto line = [&](double x0, double p0, double x1, double p1, double x) { return p0 + (p1 - p0) * (x - x0) / (x1 - x0); };
+  double pa, pb;
+  const int iu = (int)std::floor(xa / h + 1e-9) - 1; // last cell fully upstream
+  if (iu < 0) pa = fvm::inletPressure(pm);           // zone starts at the inlet
+  else if (iu == 0) pa = line(-0.0, fvm::inletPressure(pm), centre(0), pm[0], xa);
+  else pa = line(centre(iu - 1), pm[iu - 1], centre(iu), pm[iu], xa);
+  const int id = (int)std::ceil(xb / h - 1e-9); // first cell fully downstream
+  if (id >= nx) pb = 0.0;                        // zone ends at the outlet, p = 0 there
+  else if (id == nx - 1) pb = line(centre(id), pm[id], Lx, 0.0, xb);
+  else pb = line(centre(id), pm[id], centre(id + 1), pm[id + 1], xb);
+  const double dp = pa - pb;
   const double div = fvm::maxDivergence(solver_->assembler(), *grid_, *medium_, solver_->state());
   cells_->fill(solver_->assembler(), *grid_, *medium_, solver_->state());
   const double L[3] = {set_.grid.length[0], set_.grid.length[1], set_.grid.length[2]};
