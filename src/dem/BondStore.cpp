@@ -6,7 +6,7 @@
 
 namespace dem {
 
-void BondStore::resolve(const Particles &P, const std::unordered_map<int64_t, int> &index) {
+void BondStore::resolve(const Particles &P, const std::unordered_map<int64_t, int> &index, const BondParams &bp) {
   for (Bond &b : bonds) {
     auto ia = index.find(b.ga), ib = index.find(b.gb);
     if (ia == index.end() || ib == index.end())
@@ -14,6 +14,7 @@ void BondStore::resolve(const Particles &P, const std::unordered_map<int64_t, in
                                " has an end outside the ghost halo (bond stretched beyond the halo width)");
     b.ia = ia->second;
     b.ib = ib->second;
+    bondConstants(b, bp, P.r[b.ia], P.r[b.ib]);
   }
 }
 

@@ -18,7 +18,7 @@ public:
 
   // Resolves ia/ib from gids (locals preferred over ghost images). Throws if an
   // end is neither local nor ghost (bond longer than the halo).
-  void resolve(const Particles &P, const std::unordered_map<int64_t, int> &index);
+  void resolve(const Particles &P, const std::unordered_map<int64_t, int> &index, const BondParams &bp);
   void buildGather(const Particles &P);
   // Is local particle i bonded (intact) to the particle with gid g?
   bool bondedTo(int i, int64_t g) const {

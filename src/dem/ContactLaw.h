@@ -22,7 +22,7 @@ struct ContactLaw {
   ContactModel model = ContactModel::HertzMindlin;
   double Estar = 0, Gstar = 0; // effective moduli for equal materials
   double kn = 0, kt = 0;       // linear stiffnesses
-  double dampN = 0, dampT = 0; // multiply sqrt(S m*)
+  double dampNH = 0, dampTH = 0, dampNL = 0, dampTL = 0;
   double mu = 0;
 
   ContactLaw() = default;
@@ -36,39 +36,43 @@ struct ContactLaw {
     const double le = std::log(c.restitution);
     const double beta = c.restitution >= 1 ? 0.0 : le / std::sqrt(le * le + M_PI * M_PI);
     const double f = model == ContactModel::HertzMindlin ? 2.0 * std::sqrt(5.0 / 6.0) : 2.0;
-    dampN = -f * beta;
-    dampT = -f * beta;
+    // Constant parts of the damping coefficients g = damp * sqrt(S m*).
+    dampNH = -f * beta * std::sqrt(2.0 * Estar);
+    dampTH = -f * beta * std::sqrt(8.0 * Gstar);
+    dampNL = -f * beta * std::sqrt(kn);
+    dampTL = -f * beta * std::sqrt(kt);
     mu = c.friction;
   }
 
-  // One contact. vrel: velocity of b's contact point relative to a's. shear: history.
-  // Returns the force on b.
-  V3 force(V3 n, double delta, double Rstar, double mstar, V3 vrel, V3 &shear, double dt) const {
+  // One contact. sm = sqrt(m*). vrel: velocity of b's contact point relative to
+  // a's. shear: history. Returns the force on b.
+  V3 force(V3 n, double delta, double Rstar, double sm, V3 vrel, V3 &shear, double dt) const {
     double knEff, ktEff, gn, gt;
     if (model == ContactModel::HertzMindlin) {
       const double sRd = std::sqrt(Rstar * delta);
-      const double sm = std::sqrt(mstar);
-      const double Sn = 2.0 * Estar * sRd, St = 8.0 * Gstar * sRd;
-      knEff = (2.0 / 3.0) * Sn;
-      ktEff = St;
-      gn = dampN * std::sqrt(Sn) * sm;
-      gt = dampT * std::sqrt(St) * sm;
+      const double q = std::sqrt(sRd) * sm; // sqrt(S m*) = sqrt(c E*) (R* d)^(1/4) sqrt(m*)
+      knEff = (4.0 / 3.0) * Estar * sRd;
+      ktEff = 8.0 * Gstar * sRd;
+      gn = dampNH * q;
+      gt = dampTH * q;
     } else {
       knEff = kn;
       ktEff = kt;
-      const double sm = std::sqrt(mstar);
-      gn = dampN * std::sqrt(kn) * sm;
-      gt = dampT * std::sqrt(kt) * sm;
+      gn = dampNL * sm;
+      gt = dampTL * sm;
     }
     const double vn = dot(vrel, n);
     const V3 vt = vrel - vn * n;
     const double Fn = knEff * delta - gn * vn;
     // Keep the spring in the current tangent plane, magnitude preserved.
-    const double s2 = norm2(shear);
-    if (s2 > 0) {
-      shear -= dot(shear, n) * n;
+    const double p = dot(shear, n);
+    if (p != 0) {
+      shear -= p * n;
       const double t2 = norm2(shear);
-      if (t2 > 0) shear *= std::sqrt(s2 / t2);
+      if (t2 > 0) {
+        const double x = p * p / t2; // small: the contact normal turns little per step
+        shear *= x < 1e-6 ? 1 + x * (0.5 - 0.125 * x) : std::sqrt(1 + x);
+      }
     }
     shear += dt * vt;
     V3 Ft = -ktEff * shear - gt * vt;

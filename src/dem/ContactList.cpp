@@ -86,9 +86,18 @@ void ContactList::build(const Particles &P, double skin, const BondStore *bonds,
   }
   const int np = (int)a.size();
   shear.assign(np, V3{});
+  Rs.resize(np);
+  sm.resize(np);
+  for (int k = 0; k < np; ++k) {
+    const int i = a[k], j = b[k];
+    Rs[k] = P.r[i] * P.r[j] / (P.r[i] + P.r[j]);
+    sm[k] = std::sqrt(P.m[i] * P.m[j] / (P.m[i] + P.m[j]));
+  }
   Fb.assign(np, V3{});
   Ta.assign(np, V3{});
   Tb.assign(np, V3{});
+  touching.assign(np, 0);
+  for (int k = 0; k < np; ++k) touching[k] = norm2(shear[k]) > 0; // so a vanished contact resets its spring
   if (!hist.empty())
     for (int k = 0; k < np; ++k) {
       auto it = hist.find(PairKey(P.gid[a[k]], P.gid[b[k]]));

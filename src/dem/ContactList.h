@@ -21,7 +21,9 @@ class ContactList {
 public:
   std::vector<int> a, b;
   std::vector<V3> shear; // tangential spring of the pair
+  std::vector<double> Rs, sm; // R* and sqrt(m*) of the pair (static between rebuilds)
   std::vector<V3> Fb, Ta, Tb;
+  std::vector<uint8_t> touching;
   std::vector<int> start, entry; // gather CSR over locals: 2k (end a) / 2k+1 (end b)
 
   // skin: extra reach beyond touching. bonds: bonded pairs are excluded.
@@ -31,29 +33,36 @@ public:
   size_t size() const { return a.size(); }
 
   // Computes all pair forces of the step (dt = 0: no history increment).
-  void compute(const Particles &P, const MinImage &mi, const ContactLaw &law, double dt) {
+  // Pairs out of contact keep a zero force (touching[k] = 0).
+  void compute(const Particles &P, const MinImage &miRef, const ContactLaw &lawRef, double dt) {
+    // Local copies: the force stores below could alias doubles behind references.
+    const ContactLaw law = lawRef;
+    const MinImage mi = miRef;
     const int np = (int)a.size();
-    const V3 *x = P.x.data(), *v = P.v.data(), *w = P.w.data();
-    const double *r = P.r.data(), *m = P.m.data();
+    const V3 *__restrict x = P.x.data(), *__restrict v = P.v.data(), *__restrict w = P.w.data();
+    const double *__restrict r = P.r.data(), *__restrict Rsp = Rs.data(), *__restrict smp = sm.data();
+    const int *__restrict ap = a.data(), *__restrict bp = b.data();
+    V3 *__restrict sh = shear.data(), *__restrict Fp = Fb.data(), *__restrict Tap = Ta.data(), *__restrict Tbp = Tb.data();
+    uint8_t *__restrict on = touching.data();
     for (int k = 0; k < np; ++k) {
-      const int i = a[k], j = b[k];
+      const int i = ap[k], j = bp[k];
       const V3 d = mi.delta(x[i], x[j]);
       const double rsq = norm2(d), rs = r[i] + r[j];
       if (rsq >= rs * rs) {
-        shear[k] = V3{};
-        Fb[k] = Ta[k] = Tb[k] = V3{};
+        // Zero the stored force once, when the contact ends, so the gather needs no branch.
+        if (on[k]) { sh[k] = V3{}; Fp[k] = Tap[k] = Tbp[k] = V3{}; on[k] = 0; }
         continue;
       }
+      on[k] = 1;
       const double len = std::sqrt(rsq);
       const V3 n = (1.0 / len) * d;
       const double delta = rs - len;
       const V3 armA = (r[i] - 0.5 * delta) * n, armB = (-(r[j] - 0.5 * delta)) * n;
       const V3 vrel = (v[j] + cross(w[j], armB)) - (v[i] + cross(w[i], armA));
-      const double Rs = r[i] * r[j] / rs, ms = m[i] * m[j] / (m[i] + m[j]);
-      const V3 F = law.force(n, delta, Rs, ms, vrel, shear[k], dt);
-      Fb[k] = F;
-      Ta[k] = cross(armA, -F);
-      Tb[k] = cross(armB, F);
+      const V3 F = law.force(n, delta, Rsp[k], smp[k], vrel, sh[k], dt);
+      Fp[k] = F;
+      Tap[k] = cross(armA, -F);
+      Tbp[k] = cross(armB, F);
     }
   }
 };

@@ -219,7 +219,7 @@ void DemSystem::rebuild() {
 
   PetscLogEventBegin(ev.neighbour, 0, 0, 0, 0);
   for (int g = P_.nlocal; g < P_.size(); ++g) index.emplace(P_.gid[g], g);
-  bonds_.resolve(P_, index);
+  bonds_.resolve(P_, index, cfg_.bond);
   bonds_.buildGather(P_);
   if (cfg_.contacts) pairs_.build(P_, skin_, cfg_.bonds ? &bonds_ : nullptr, hist);
   PetscLogEventEnd(ev.neighbour, 0, 0, 0, 0);
@@ -275,9 +275,13 @@ void DemSystem::computeForces(double dt) {
   for (auto &h : hooks_) h(*this);
   const int nl = P_.nlocal;
   if (cfg_.bonds) {
+    const V3 *x = P_.x.data(), *v = P_.v.data(), *w = P_.w.data();
+    const MinImage mi = mi_;
+    const BondParams bp = cfg_.bond;
+    const bool brk = cfg_.breakage;
     for (Bond &b : bonds_.bonds) {
       if (b.broken) continue;
-      if (updateBond(b, P_, mi_, cfg_.bond, dt, cfg_.breakage)) {
+      if (updateBond(b, x, v, w, mi, bp, dt, brk)) {
         brokeSinceRebuild_ = true;
         if (b.ia < nl) {
           ++brokenOwnedSinceCheck_;
@@ -317,7 +321,7 @@ void DemSystem::computeForces(double dt) {
         n[d] = wallSide_[wl] ? -1.0 : 1.0; // from the wall into the particle
         const V3 arm = (-(P_.r[i] - delta)) * n;
         const V3 vrel = P_.v[i] + cross(P_.w[i], arm);
-        const V3 Fw = law_.force(n, delta, P_.r[i], P_.m[i], vrel, s, dt);
+        const V3 Fw = law_.force(n, delta, P_.r[i], std::sqrt(P_.m[i]), vrel, s, dt);
         F += Fw;
         T += cross(arm, Fw);
       }
@@ -337,39 +341,58 @@ void DemSystem::computeForces(double dt) {
   PetscLogEventEnd(ev.forces, 0, 0, 0, 0);
 }
 
+namespace {
+// q <- exp(w dt / 2) q (space-frame spin). The half angle per step is tiny, so a
+// series (error th^6/720) replaces sin/cos, and one Newton step renormalises.
+inline void turn(Quat &q, const V3 &w, double dt) {
+  const double th2 = 0.25 * norm2(w) * dt * dt;
+  if (th2 == 0) return;
+  double c, sc; // cos(th), sin(th)/th
+  if (th2 < 1e-4) {
+    c = 1 - th2 * (0.5 - th2 * (1.0 / 24));
+    sc = 1 - th2 * (1.0 / 6 - th2 * (1.0 / 120));
+  } else {
+    const double th = std::sqrt(th2);
+    c = std::cos(th);
+    sc = std::sin(th) / th;
+  }
+  const double s = 0.5 * dt * sc;
+  const double dx = s * w.x, dy = s * w.y, dz = s * w.z;
+  const Quat o = q;
+  q[0] = c * o[0] - dx * o[1] - dy * o[2] - dz * o[3];
+  q[1] = c * o[1] + dx * o[0] + dy * o[3] - dz * o[2];
+  q[2] = c * o[2] - dx * o[3] + dy * o[0] + dz * o[1];
+  q[3] = c * o[3] + dx * o[2] - dy * o[1] + dz * o[0];
+  const double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  const double k = 1.5 - 0.5 * n2;
+  for (double &e : q) e *= k;
+}
+} // namespace
+
 void DemSystem::integrateFirst() {
   const int nl = P_.nlocal;
-  const double h = 0.5 * dt_;
+  const double h = 0.5 * dt_, dt = dt_;
   double md2 = 0;
+  V3 *x = P_.x.data(), *v = P_.v.data(), *w = P_.w.data();
+  const V3 *f = P_.f.data(), *t = P_.t.data(), *x0 = P_.x0.data();
+  const double *im = P_.invm.data(), *iI = P_.invI.data();
+  const uint8_t *flags = P_.flags.data();
+  const bool orient = cfg_.trackOrientation;
   for (int i = 0; i < nl; ++i) {
-    const uint8_t fl = P_.flags[i];
-    V3 &v = P_.v[i];
-    if (fl & Prescribed) v = P_.vpres[i];
-    else {
-      const double im = h / P_.m[i];
-      for (int c = 0; c < 3; ++c) v[c] = (fl & (1 << c)) ? 0.0 : v[c] + im * P_.f[i][c];
+    const uint8_t fl = flags[i];
+    if (fl == 0) {
+      v[i] += (h * im[i]) * f[i];
+      w[i] += (h * iI[i]) * t[i];
+    } else {
+      if (fl & Prescribed) v[i] = P_.vpres[i];
+      else
+        for (int c = 0; c < 3; ++c) v[i][c] = (fl & (1 << c)) ? 0.0 : v[i][c] + h * im[i] * f[i][c];
+      if (fl & FixRot) w[i] = V3{};
+      else w[i] += (h * iI[i]) * t[i];
     }
-    P_.x[i] += dt_ * v;
-    V3 &w = P_.w[i];
-    if (fl & FixRot) w = V3{};
-    else {
-      w += (h / P_.inertia[i]) * P_.t[i];
-      const double wn = norm(w);
-      if (wn > 0) {
-        // Orientation: q <- exp(w dt / 2) q (space-frame spin).
-        const double th = 0.5 * wn * dt_, s = std::sin(th) / wn;
-        const double dw = std::cos(th), dx = s * w.x, dy = s * w.y, dz = s * w.z;
-        Quat &q = P_.q[i];
-        const Quat o = q;
-        q[0] = dw * o[0] - dx * o[1] - dy * o[2] - dz * o[3];
-        q[1] = dw * o[1] + dx * o[0] + dy * o[3] - dz * o[2];
-        q[2] = dw * o[2] - dx * o[3] + dy * o[0] + dz * o[1];
-        q[3] = dw * o[3] + dx * o[2] - dy * o[1] + dz * o[0];
-        const double qn = 1.0 / std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-        for (double &c : q) c *= qn;
-      }
-    }
-    md2 = std::max(md2, norm2(P_.x[i] - P_.x0[i]));
+    x[i] += dt * v[i];
+    if (orient) turn(P_.q[i], w[i], dt);
+    md2 = std::max(md2, norm2(x[i] - x0[i]));
   }
   maxDisp2_ = md2;
 }
@@ -377,14 +400,20 @@ void DemSystem::integrateFirst() {
 void DemSystem::integrateSecond() {
   const int nl = P_.nlocal;
   const double h = 0.5 * dt_;
+  V3 *v = P_.v.data(), *w = P_.w.data();
+  const V3 *f = P_.f.data(), *t = P_.t.data();
+  const double *im = P_.invm.data(), *iI = P_.invI.data();
+  const uint8_t *flags = P_.flags.data();
   for (int i = 0; i < nl; ++i) {
-    const uint8_t fl = P_.flags[i];
-    if (!(fl & Prescribed)) {
-      const double im = h / P_.m[i];
-      V3 &v = P_.v[i];
-      for (int c = 0; c < 3; ++c) v[c] = (fl & (1 << c)) ? 0.0 : v[c] + im * P_.f[i][c];
+    const uint8_t fl = flags[i];
+    if (fl == 0) {
+      v[i] += (h * im[i]) * f[i];
+      w[i] += (h * iI[i]) * t[i];
+      continue;
     }
-    if (!(fl & FixRot)) P_.w[i] += (h / P_.inertia[i]) * P_.t[i];
+    if (!(fl & Prescribed))
+      for (int c = 0; c < 3; ++c) v[i][c] = (fl & (1 << c)) ? 0.0 : v[i][c] + h * im[i] * f[i][c];
+    if (!(fl & FixRot)) w[i] += (h * iI[i]) * t[i];
   }
 }
 

@@ -70,6 +70,7 @@ public:
   const Particles &particles() const { return P_; }
   int nLocal() const { return P_.nlocal; }
   const std::vector<Bond> &bonds() const { return bonds_.bonds; }
+  const ContactList &contactPairs() const { return pairs_; }
   const DemConfig &config() const { return cfg_; }
   const mesh::Decomposition &decomposition() const { return dec_; }
   double timeStep() const { return dt_; }

@@ -36,6 +36,7 @@ struct DemConfig {
   bool contacts = false; // particle-particle (and wall) contacts
   bool gravity = false;
   bool damping = false;  // Potyondy-Cundall local non-viscous damping
+  bool trackOrientation = true; // integrate the orientation quaternion (spheres: output only)
   V3 gravityAccel{0, 0, -9.81};
   double dampingCoefficient = 0.7; // alpha in F_d = -alpha |F| sign(v)
   ContactParams contact;

@@ -32,6 +32,8 @@ int Particles::addLocal(const ParticleInit &p) {
   r[i] = p.radius;
   m[i] = sphereMass(p.radius, p.density);
   inertia[i] = 0.4 * m[i] * p.radius * p.radius; // solid sphere
+  invm[i] = 1.0 / m[i];
+  invI[i] = 1.0 / inertia[i];
   gid[i] = p.gid;
   fibre[i] = p.fibre;
   flags[i] = p.flags;
@@ -43,7 +45,7 @@ void Particles::resizeLocal(int n) {
   nlocal = n;
   x.resize(n); v.resize(n); w.resize(n); q.resize(n);
   f.resize(n); t.resize(n); fext.resize(n); vpres.resize(n); x0.resize(n);
-  r.resize(n); m.resize(n); inertia.resize(n);
+  r.resize(n); m.resize(n); inertia.resize(n); invm.resize(n); invI.resize(n);
   gid.resize(n); fibre.resize(n); flags.resize(n);
   wallShear.resize((size_t)n * nwall * 3);
   xbin.resize(n); origin.resize(n);
@@ -65,7 +67,7 @@ void Particles::moveLocal(int d, int s) {
   if (d == s) return;
   x[d] = x[s]; v[d] = v[s]; w[d] = w[s]; q[d] = q[s];
   f[d] = f[s]; t[d] = t[s]; fext[d] = fext[s]; vpres[d] = vpres[s]; x0[d] = x0[s];
-  r[d] = r[s]; m[d] = m[s]; inertia[d] = inertia[s];
+  r[d] = r[s]; m[d] = m[s]; inertia[d] = inertia[s]; invm[d] = invm[s]; invI[d] = invI[s];
   gid[d] = gid[s]; fibre[d] = fibre[s]; flags[d] = flags[s];
   for (int k = 0; k < 3 * nwall; ++k) wallShear[(size_t)d * 3 * nwall + k] = wallShear[(size_t)s * 3 * nwall + k];
 }
@@ -78,7 +80,7 @@ void Particles::permuteLocal(const std::vector<int> &order) {
     const int s = order[k];
     tmp.x[k] = x[s]; tmp.v[k] = v[s]; tmp.w[k] = w[s]; tmp.q[k] = q[s];
     tmp.f[k] = f[s]; tmp.t[k] = t[s]; tmp.fext[k] = fext[s]; tmp.vpres[k] = vpres[s]; tmp.x0[k] = x0[s];
-    tmp.r[k] = r[s]; tmp.m[k] = m[s]; tmp.inertia[k] = inertia[s];
+    tmp.r[k] = r[s]; tmp.m[k] = m[s]; tmp.inertia[k] = inertia[s]; tmp.invm[k] = invm[s]; tmp.invI[k] = invI[s];
     tmp.gid[k] = gid[s]; tmp.fibre[k] = fibre[s]; tmp.flags[k] = flags[s];
     for (int c = 0; c < 3 * nwall; ++c) tmp.wallShear[(size_t)k * 3 * nwall + c] = wallShear[(size_t)s * 3 * nwall + c];
   }
@@ -106,6 +108,8 @@ int Particles::unpackLocal(const char *&p) {
   f[i] = get<V3>(p); t[i] = get<V3>(p); fext[i] = get<V3>(p); vpres[i] = get<V3>(p);
   x0[i] = get<V3>(p);
   r[i] = get<double>(p); m[i] = get<double>(p); inertia[i] = get<double>(p);
+  invm[i] = 1.0 / m[i];
+  invI[i] = 1.0 / inertia[i];
   gid[i] = get<int64_t>(p); fibre[i] = get<int32_t>(p); flags[i] = get<uint8_t>(p);
   for (int k = 0; k < 3 * nwall; ++k) wallShear[(size_t)i * 3 * nwall + k] = get<double>(p);
   return i;

@@ -42,6 +42,7 @@ public:
   std::vector<V3> vpres;  // prescribed velocity
   std::vector<V3> x0;     // position at the last list rebuild (local)
   std::vector<double> r, m, inertia;
+  std::vector<double> invm, invI; // local only: 1/m, 1/I for the integrator
   std::vector<int64_t> gid;
   std::vector<int32_t> fibre;
   std::vector<uint8_t> flags;

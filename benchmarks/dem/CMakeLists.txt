@@ -1,0 +1,3 @@
+# DEM throughput benchmark (prints figures; not registered as a test).
+add_executable(dem_bench dem_bench.cpp)
+target_link_libraries(dem_bench PRIVATE fibreperm_dem)
