@@ -97,7 +97,7 @@ int main(int argc, char **argv) {
       Impact ed = impact(hz, v, dt, false);
       char lbl[80];
       std::snprintf(lbl, sizeof lbl, "Hertz pair e=%.1f: restitution", e);
-      demtest::checkRel(lbl, ed.restitution, e, 1e-2);
+      demtest::checkRel(lbl, ed.restitution, e, 1e-3);
       Impact ew = impact(hz, v, dt, true);
       std::snprintf(lbl, sizeof lbl, "Hertz wall e=%.1f: restitution", e);
       demtest::checkRel(lbl, ew.restitution, e, 1e-3);
