@@ -10,7 +10,7 @@
 // Options: -steps N (shorten), -bed FILE, -contacts, -orientation 0|1, -bench_px/-bench_py.
 // Prints particle-steps/s and the time per DEM phase (PetscLog events; add
 // -log_view for PETSc's full table).
-#include "dem/Decompose.h"
+#include "mesh/Decomposition.h"
 #include "dem/DemSystem.h"
 #include "dem/FibreBuilder.h"
 #include <petscsys.h>
@@ -102,7 +102,7 @@ int main(int argc, char **argv) {
     cfg.bond.tensileStrength = 1e12;
     cfg.bond.shearStrength = 1e12;
   }
-  auto dec = decompose(PETSC_COMM_WORLD, box, per, {44, 44, 40}, {px, py, 1});
+  auto dec = mesh::Decomposition::balanced(PETSC_COMM_WORLD, box, per, {44, 44, 40}, {px, py, 1});
   DemSystem sys(dec, cfg);
   long n = 0;
   if (caseA) {

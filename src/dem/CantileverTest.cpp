@@ -1,5 +1,5 @@
 #include "dem/CantileverTest.h"
-#include "dem/Decompose.h"
+#include "mesh/Decomposition.h"
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -25,7 +25,7 @@ CantileverResult runCantilever(MPI_Comm comm, const CantileverParams &p) {
 
   const double zTop = (n - 1) * s + 3 * d;
   const mesh::Vec3 box{4 * d + 2 * res.beamTheoryDeflection, 4 * d, zTop};
-  auto dec = decompose(comm, box, {false, false, false}, {4, 4, std::max(n, 4 * size)}, {1, 1, size});
+  auto dec = mesh::Decomposition::balanced(comm, box, {false, false, false}, {4, 4, std::max(n, 4 * size)}, {1, 1, size});
   DemConfig cfg;
   cfg.bonds = true;
   cfg.damping = true;

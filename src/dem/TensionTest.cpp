@@ -1,5 +1,5 @@
 #include "dem/TensionTest.h"
-#include "dem/Decompose.h"
+#include "mesh/Decomposition.h"
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -31,7 +31,7 @@ TensionResult runTension(MPI_Comm comm, const TensionParams &p) {
 
   const double zTop = (n - 1) * s * (1 + 2 * maxStrain) + 2 * d;
   const mesh::Vec3 box{4 * d, 4 * d, zTop};
-  auto dec = decompose(comm, box, {false, false, false}, {4, 4, std::max(n, 4 * size)}, {1, 1, size});
+  auto dec = mesh::Decomposition::balanced(comm, box, {false, false, false}, {4, 4, std::max(n, 4 * size)}, {1, 1, size});
   DemConfig cfg;
   cfg.bonds = true;
   cfg.breakage = true;

@@ -32,15 +32,13 @@ Decomposition Decomposition::fromOwnership(MPI_Comm comm, const Vec3 &length, co
   return d;
 }
 
-Decomposition Decomposition::fromDMDA(DM da, const Vec3 &length, const std::array<bool, 3> &periodic) {
+Decomposition Decomposition::fromDMDA(MPI_Comm comm, DM da, const Vec3 &length, const std::array<bool, 3> &periodic) {
   PetscInt M, N, P, m, n, p;
   DMDAGetInfo(da, nullptr, &M, &N, &P, &m, &n, &p, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr);
   const PetscInt *lx, *ly, *lz;
   DMDAGetOwnershipRanges(da, &lx, &ly, &lz);
   std::array<std::vector<PetscInt>, 3> own{std::vector<PetscInt>(lx, lx + m), std::vector<PetscInt>(ly, ly + n),
                                            std::vector<PetscInt>(lz, lz + p)};
-  MPI_Comm comm;
-  PetscObjectGetComm((PetscObject)da, &comm);
   return fromOwnership(comm, length, periodic, {(int)M, (int)N, (int)P}, own);
 }
 
@@ -53,7 +51,7 @@ Decomposition Decomposition::balanced(MPI_Comm comm, const Vec3 &length, const s
   DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, cells[0], cells[1], cells[2], procs[0], procs[1], procs[2],
                1, 1, nullptr, nullptr, nullptr, &da);
   DMSetUp(da);
-  Decomposition d = fromDMDA(da, length, periodic);
+  Decomposition d = fromDMDA(comm, da, length, periodic);
   DMDestroy(&da);
   return d;
 }

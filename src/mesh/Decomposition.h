@@ -31,7 +31,8 @@ public:
   static Decomposition fromOwnership(MPI_Comm comm, const Vec3 &length, const std::array<bool, 3> &periodic,
                                      const Int3 &cells, const std::array<std::vector<PetscInt>, 3> &ownership);
   // From an existing DMDA (the fluid's), so particles follow the fluid's ranges.
-  static Decomposition fromDMDA(DM da, const Vec3 &length, const std::array<bool, 3> &periodic);
+  // `comm` is the caller's communicator (the DMDA's own dies with the DMDA).
+  static Decomposition fromDMDA(MPI_Comm comm, DM da, const Vec3 &length, const std::array<bool, 3> &periodic);
   // Without a fluid: split `cells` per direction as PETSc's DMDA would for this
   // communicator (procs[d] <= 0 lets PETSc choose, as -da_processors_* does).
   static Decomposition balanced(MPI_Comm comm, const Vec3 &length, const std::array<bool, 3> &periodic,

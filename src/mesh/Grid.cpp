@@ -38,7 +38,7 @@ Grid::Grid(MPI_Comm comm, const GridSpec &spec, PetscInt dof) : spec_(spec) {
   DMDAGetCorners(da_, &xs, &ys, &zs, &xm, &ym, &zm);
   start_ = {(int)xs, (int)ys, (int)zs};
   count_ = {(int)xm, (int)ym, (int)zm};
-  decomp_ = Decomposition::fromDMDA(da_, spec.length, {periodic(0), periodic(1), periodic(2)});
+  decomp_ = Decomposition::fromDMDA(comm, da_, spec.length, {periodic(0), periodic(1), periodic(2)});
 }
 
 Grid::~Grid() { DMDestroy(&da_); }

@@ -8,7 +8,7 @@
 // recomputation, the final states agree to 1e-10, counts are checked after
 // every exchange, contacts run alongside (bonded pairs excluded).
 #include "ParallelCompare.h"
-#include "dem/Decompose.h"
+#include "mesh/Decomposition.h"
 #include "dem/FibreBuilder.h"
 
 using namespace dem;
@@ -24,7 +24,7 @@ struct Outcome {
 static Outcome run(MPI_Comm comm, long steps) {
   int size;
   MPI_Comm_size(comm, &size);
-  auto dec = decompose(comm, {Lx, Ly, Lz}, {true, true, false}, {30, 10, 20}, {size, 1, 1});
+  auto dec = mesh::Decomposition::balanced(comm, {Lx, Ly, Lz}, {true, true, false}, {30, 10, 20}, {size, 1, 1});
   DemConfig cfg;
   cfg.bonds = true;
   cfg.breakage = true;

@@ -3,7 +3,7 @@
 // and stay in the bundle; the random layout is reproducible from its seed;
 // bundle particle/bond counts are right on any number of ranks.
 #include "DemTest.h"
-#include "dem/Decompose.h"
+#include "mesh/Decomposition.h"
 #include "dem/FibreBuilder.h"
 #include <cstdio>
 
@@ -62,7 +62,7 @@ int main(int argc, char **argv) {
     b.porosity = 0.65;
     b.arrangement = Arrangement::Hexagonal;
     const BundleLayout L = layoutBundle(f, b);
-    auto dec = decompose(PETSC_COMM_WORLD, {b.domain[0], b.domain[1], b.domain[2]}, {false, true, false}, {20, 8, 8});
+    auto dec = mesh::Decomposition::balanced(PETSC_COMM_WORLD, {b.domain[0], b.domain[1], b.domain[2]}, {false, true, false}, {20, 8, 8});
     DemConfig cfg;
     cfg.checkCounts = true;
     DemSystem sys(dec, cfg);

@@ -3,7 +3,7 @@
 // not drift: |<E>_last 10% - <E>_first 10%| / E < 1e-6 over 1e5 steps. The
 // bounded O(dt^2) oscillation of velocity Verlet's energy is reported as well.
 #include "DemTest.h"
-#include "dem/Decompose.h"
+#include "mesh/Decomposition.h"
 #include "dem/FibreBuilder.h"
 #include <algorithm>
 #include <cstdio>
@@ -16,7 +16,7 @@ int main(int argc, char **argv) {
   {
     const double d = 80e-6;
     const int n = 10;
-    auto dec = decompose(PETSC_COMM_WORLD, {8 * d, 8 * d, (n + 4) * d}, {false, false, false}, {4, 4, 12},
+    auto dec = mesh::Decomposition::balanced(PETSC_COMM_WORLD, {8 * d, 8 * d, (n + 4) * d}, {false, false, false}, {4, 4, 12},
                          {1, 1, PETSC_DECIDE});
     DemConfig cfg;
     cfg.bonds = true;

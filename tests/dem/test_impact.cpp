@@ -5,7 +5,7 @@
 //  linear spring-dashpot: e exact and duration pi / sqrt(k/m* - (g/2m*)^2)
 #include "DemTest.h"
 #include "dem/DemSystem.h"
-#include "dem/Decompose.h"
+#include "mesh/Decomposition.h"
 #include <cmath>
 #include <cstdio>
 
@@ -18,7 +18,7 @@ struct Impact {
 // Head-on impact along x at relative speed v; wall = sphere hits the x=0 wall.
 static Impact impact(const ContactParams &cp, double v, double dt, bool wall) {
   const double r = 40e-6, rho = 1500, L = 20 * r;
-  auto dec = dem::decompose(PETSC_COMM_SELF, {L, L, L}, {false, false, false}, {4, 4, 4});
+  auto dec = mesh::Decomposition::balanced(PETSC_COMM_SELF, {L, L, L}, {false, false, false}, {4, 4, 4});
   DemConfig cfg;
   cfg.bonds = false;
   cfg.contacts = true;

@@ -5,7 +5,7 @@
 // bitwise equality); no particle lost or duplicated; global counts are checked
 // after every exchange (DemConfig::checkCounts).
 #include "ParallelCompare.h"
-#include "dem/Decompose.h"
+#include "mesh/Decomposition.h"
 #include <random>
 
 using namespace dem;
@@ -13,7 +13,7 @@ using namespace dem;
 static const double L = 0.8e-3;
 
 static std::vector<ParticleState> run(MPI_Comm comm, long steps, long *rebuilds, long *migrated) {
-  auto dec = decompose(comm, {L, L, L}, {true, true, true}, {12, 12, 12});
+  auto dec = mesh::Decomposition::balanced(comm, {L, L, L}, {true, true, true}, {12, 12, 12});
   DemConfig cfg;
   cfg.bonds = false;
   cfg.contacts = true;

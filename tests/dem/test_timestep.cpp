@@ -3,7 +3,7 @@
 // critical step of a bonded pair matches the hand formula; and dt = dt_c is
 // still stable (energy bounded) for a vibrating chain.
 #include "DemTest.h"
-#include "dem/Decompose.h"
+#include "mesh/Decomposition.h"
 #include "dem/FibreBuilder.h"
 #include <cstdio>
 #include <memory>
@@ -36,7 +36,7 @@ int main(int argc, char **argv) {
 
     // Bonded pair: dt_c = min(sqrt(m / (max(kn,ks) A)), sqrt(I / (ks A (d/2)^2 + max(kn I_b, ks J_b)))).
     const double d = 80e-6, r = d / 2;
-    auto dec = decompose(PETSC_COMM_WORLD, {8 * d, 8 * d, 16 * d}, {false, false, false}, {4, 4, 8}, {1, 1, PETSC_DECIDE});
+    auto dec = mesh::Decomposition::balanced(PETSC_COMM_WORLD, {8 * d, 8 * d, 16 * d}, {false, false, false}, {4, 4, 8}, {1, 1, PETSC_DECIDE});
     FibreSpec f;
     f.diameter = d;
     f.length = 10 * d;
