@@ -21,6 +21,9 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
   fluid.density = opt.real("-fluid_density", 1000.0, "kg/m^3", "fluid density rho_f", 0.0, 1e300, true);
   fluid.viscosity = opt.real("-fluid_viscosity", 1e-3, "Pa s", "dynamic viscosity mu_f", 0.0, 1e300, true);
   fluid.convection = opt.flag("-flow_convection", true, "keep the convective term rho div(n U U)");
+  fluid.deferredCorrection =
+      opt.text("-flow_convection_matrix", "central", "convection in the matrix: central, or upwind with central by deferred correction",
+               {"central", "upwind_dc"}) == "upwind_dc";
   opt.group("Flow solver");
   solver.linearRtol = opt.real("-flow_linear_rtol", 1e-8, "", "relative tolerance of each saddle-point solve", 0, 1, true);
   solver.linearMaxIt = opt.integer("-flow_linear_max_it", 500, "iteration cap of each saddle-point solve", 1);

@@ -1,4 +1,5 @@
 #include "fvm/BrinkmanSchur.h"
+#include "fvm/FlowSolver.h"
 #include <algorithm>
 
 namespace fvm {
@@ -18,6 +19,7 @@ BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &flui
   PC pc;
   KSPGetPC(inner_, &pc);
   PCSetType(pc, PCHYPRE);
+  setHypreDefaults("-pressure_");
   KSPSetFromOptions(inner_);
 }
 

@@ -8,6 +8,7 @@ struct FluidProperties {
   double density = 1000.0;  // rho_f, kg/m^3
   double viscosity = 1e-3;  // mu_f, Pa s
   bool convection = true;   // keep rho div(n U U); off gives the (Darcy-)Brinkman-Stokes limit
+  bool deferredCorrection = false; // convection: upwind in the matrix, central by deferred correction
 };
 
 // Inlet (x = 0): prescribed superficial normal velocity, no tangential velocity.

@@ -1,16 +1,44 @@
 #include "fvm/FlowSolver.h"
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace fvm {
 namespace {
+struct Events {
+  PetscLogEvent assemble, schur, residual;
+  Events() {
+    PetscClassId id;
+    PetscClassIdRegister("fibreperm flow", &id);
+    PetscLogEventRegister("FlowAssemble", id, &assemble);
+    PetscLogEventRegister("FlowSchurUpdate", id, &schur);
+    PetscLogEventRegister("FlowResidual", id, &residual);
+  }
+};
+const Events &events() {
+  static Events e; // registered once, after PetscInitialize
+  return e;
+}
 // Set an option default unless the user already gave it (users always win).
-void setDefault(const char *name, const char *value) {
+} // namespace
+
+void setOptionDefault(const char *name, const char *value) {
   PetscBool has = PETSC_FALSE;
   PetscOptionsHasName(nullptr, nullptr, name, &has);
   if (!has) PetscOptionsSetValue(nullptr, name, value);
 }
-} // namespace
+
+// 3D-tuned BoomerAMG (HMIS coarsening, ext+i interpolation, aggressive first
+// level): about 3x cheaper per cycle than hypre's 2D-oriented defaults here.
+void setHypreDefaults(const std::string &prefix) {
+  const char *kv[][2] = {{"strong_threshold", "0.5"}, {"coarsen_type", "HMIS"}, {"interp_type", "ext+i"},
+                         {"P_max", "4"}, {"agg_nl", "1"}};
+  char type[64] = "hypre";
+  PetscBool set = PETSC_FALSE;
+  PetscOptionsGetString(nullptr, nullptr, (prefix + "pc_type").c_str(), type, sizeof type, &set);
+  if (std::string(type) != "hypre") return; // never leave unused options behind
+  for (auto &e : kv) setOptionDefault((prefix + "pc_hypre_boomeramg_" + e[0]).c_str(), e[1]);
+}
 
 FlowSolver::FlowSolver(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc,
                        const SolverSettings &settings)
@@ -38,17 +66,19 @@ FlowSolver::~FlowSolver() {
 }
 
 void FlowSolver::configureKsp() {
-  setDefault("-flow_ksp_type", "fgmres");
-  setDefault("-flow_ksp_gmres_restart", "200");
-  setDefault("-flow_pc_type", "fieldsplit");
-  setDefault("-flow_pc_fieldsplit_type", "schur");
-  setDefault("-flow_pc_fieldsplit_schur_fact_type", "full");
-  setDefault("-flow_pc_fieldsplit_schur_precondition", "selfp");
-  setDefault("-velocity_ksp_type", "preonly");
-  setDefault("-velocity_pc_type", "hypre");
+  setOptionDefault("-flow_ksp_type", "fgmres");
+  setOptionDefault("-flow_ksp_gmres_restart", "200");
+  setOptionDefault("-flow_pc_type", "fieldsplit");
+  setOptionDefault("-flow_pc_fieldsplit_type", "schur");
+  setOptionDefault("-flow_pc_fieldsplit_schur_fact_type", "upper");
+  setOptionDefault("-flow_pc_fieldsplit_schur_precondition", "selfp");
+  setOptionDefault("-velocity_ksp_type", "preonly");
+  setOptionDefault("-velocity_pc_type", "hypre");
+  setHypreDefaults("-velocity_");
   if (!schur_) { // with the Brinkman Schur PC, -pressure_ steers its inner solve (defaults set there)
-    setDefault("-pressure_ksp_type", "preonly");
-    setDefault("-pressure_pc_type", "hypre");
+    setOptionDefault("-pressure_ksp_type", "preonly");
+    setOptionDefault("-pressure_pc_type", "hypre");
+    setHypreDefaults("-pressure_");
   }
   KSPCreate(grid_.decomposition().comm(), &ksp_);
   KSPSetOptionsPrefix(ksp_, "flow_");
@@ -77,7 +107,18 @@ double FlowSolver::cflStep(double dtMax) const {
 
 void FlowSolver::setupKsp(double dt) {
   KSPSetOperators(ksp_, A_, A_);
-  if (schur_) schur_->update(medLocal_, dt);
+  // Keep the preconditioner across Picard iterations and time steps while it
+  // still works (operators change little); rebuild when iterations grow.
+  const bool reuse = kspReady_ && set_.reusePreconditioner && lastIts_ >= 0 && lastIts_ <= 2 * itsAtRebuild_ + 5;
+  KSPSetReusePreconditioner(ksp_, reuse ? PETSC_TRUE : PETSC_FALSE);
+  if (reuse) return;
+  itsAtRebuild_ = -1;
+  ++rebuilds_;
+  if (schur_) {
+    PetscLogEventBegin(events().schur, 0, 0, 0, 0);
+    schur_->update(medLocal_, dt);
+    PetscLogEventEnd(events().schur, 0, 0, 0, 0);
+  }
   if (kspReady_) return;
   PC pc;
   KSPGetPC(ksp_, &pc);
@@ -131,7 +172,9 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
     DMGlobalToLocal(medium.dm(), medium.global(), INSERT_VALUES, medLocal_);
     DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, xLocal_);
     AssemblyState st{medLocal_, xLocal_, dt > 0 ? oldLocal_ : nullptr, dt};
+    PetscLogEventBegin(events().assemble, 0, 0, 0, 0);
     asm_.assemble(A_, b_, st);
+    PetscLogEventEnd(events().assemble, 0, 0, 0, 0);
     PetscReal bnorm, rnorm;
     VecNorm(b_, NORM_2, &bnorm);
     MatMult(A_, x_, r_);
@@ -170,6 +213,8 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
     PetscInt its;
     KSPGetIterationNumber(ksp_, &its);
     rep.lastLinearIterations = (int)its;
+    lastIts_ = (int)its;
+    if (itsAtRebuild_ < 0) itsAtRebuild_ = (int)its;
     rep.linearIterations += (int)its;
     rep.picardIterations = it + 1;
     if (reason < 0) {

@@ -11,6 +11,7 @@
 #include "fvm/Medium.h"
 #include "fvm/StaggeredAssembler.h"
 #include <functional>
+#include <string>
 #include <memory>
 #include <petscksp.h>
 
@@ -23,6 +24,7 @@ struct SolverSettings {
   int picardMaxIt = 50;       // Picard iteration cap
   double cfl = 0.5;           // transient: time step = cfl * min(h/|u|)
   bool brinkmanSchur = true;  // Cahouet-Chabard Schur preconditioner (false: PETSc's selfp)
+  bool reusePreconditioner = true; // keep it across Picard iterations / steps while iterations stay low
 };
 
 struct SolveReport {
@@ -33,6 +35,11 @@ struct SolveReport {
   double residual = 0;         // final relative nonlinear residual
   std::string reason;          // why it stopped if not converged
 };
+
+// Set an option unless the user gave it (users always win).
+void setOptionDefault(const char *name, const char *value);
+// Tuned BoomerAMG defaults for an options prefix such as "-velocity_" (only if its PC is hypre).
+void setHypreDefaults(const std::string &prefix);
 
 class FlowSolver {
 public:
@@ -63,6 +70,7 @@ public:
   const mesh::Grid &grid() const { return grid_; }
   const StaggeredAssembler &assembler() const { return asm_; }
   KSP ksp() const { return ksp_; }
+  int preconditionerBuilds() const { return rebuilds_; }
 
 private:
   SolveReport solve(Medium &medium, double dt);
@@ -77,6 +85,7 @@ private:
   KSP ksp_ = nullptr;
   std::unique_ptr<BrinkmanSchur> schur_;
   bool kspReady_ = false;
+  int lastIts_ = -1, itsAtRebuild_ = -1, rebuilds_ = 0;
   MediumUpdate update_;
   Monitor monitor_;
 };

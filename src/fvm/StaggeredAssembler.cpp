@@ -228,8 +228,22 @@ void StaggeredAssembler::assemble(Mat A, Vec b, const AssemblyState &s) const {
     Mat A;
     PetscScalar *b;
     PetscInt gs[3], gm[3], os[3], om[3];
+    std::vector<std::pair<PetscInt, PetscScalar>> merged;
+    std::vector<PetscInt> mc;
+    std::vector<PetscScalar> mv;
     void row(PetscInt lrow, int comp, Row &r) {
-      MatSetValuesLocal(A, 1, &lrow, (PetscInt)r.cols.size(), r.cols.data(), r.vals.data(), ADD_VALUES);
+      // Merge repeated columns and insert the row sorted, once: far cheaper for
+      // AIJ than many unsorted ADD_VALUES.
+      merged.clear();
+      for (size_t e = 0; e < r.cols.size(); ++e) merged.emplace_back(r.cols[e], r.vals[e]);
+      std::sort(merged.begin(), merged.end(), [](auto &a, auto &b) { return a.first < b.first; });
+      mc.clear();
+      mv.clear();
+      for (auto &e : merged) {
+        if (!mc.empty() && mc.back() == e.first) mv.back() += e.second;
+        else mc.push_back(e.first), mv.push_back(e.second);
+      }
+      MatSetValuesLocal(A, 1, &lrow, (PetscInt)mc.size(), mc.data(), mv.data(), INSERT_VALUES);
       // Local (ghosted) cell index -> owned offset in the global array.
       PetscInt cell = lrow / 4;
       PetscInt i = cell % gm[0] + gs[0], j = (cell / gm[0]) % gm[1] + gs[1], k = cell / (gm[0] * gm[1]) + gs[2];
@@ -239,7 +253,6 @@ void StaggeredAssembler::assemble(Mat A, Vec b, const AssemblyState &s) const {
   w.A = A;
   DMDAGetGhostCorners(grid_.dm(), &w.gs[0], &w.gs[1], &w.gs[2], &w.gm[0], &w.gm[1], &w.gm[2]);
   DMDAGetCorners(grid_.dm(), &w.os[0], &w.os[1], &w.os[2], &w.om[0], &w.om[1], &w.om[2]);
-  MatZeroEntries(A);
   VecGetArray(b, &w.b);
   emit(w, s);
   VecRestoreArray(b, &w.b);
@@ -327,8 +340,24 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
               r.add(S.vel(c, q), -a);
             }
           }
-          // convection, div(rho n u u), central, Picard-linearised
+          // convection, div(rho n u u): central fluxes by deferred correction. The
+          // matrix holds the upwind flux (an M-matrix that multigrid likes); the
+          // difference central - upwind at the current iterate goes to the
+          // right-hand side, so the converged Picard solution is the central one.
           if (conv) {
+            const bool dc = fluid_.deferredCorrection;
+            auto flux = [&](const Affine &lo, const Affine &hi, double mass, double w) {
+              if (!dc) { // central in the matrix
+                r.add(lo, 0.5 * w * mass);
+                r.add(hi, 0.5 * w * mass);
+                return;
+              }
+              const double mp = std::max(mass, 0.0), mm = std::min(mass, 0.0);
+              r.add(lo, w * mp);
+              r.add(hi, w * mm);
+              const double vl = S.value(S.it, lo), vh = S.value(S.it, hi);
+              r.rhs -= w * (0.5 * mass * (vl + vh) - (mp * vl + mm * vh));
+            };
             // along c: fluxes at the cell centres f-1 and f (or at the outlet face itself)
             {
               PetscInt pm[3] = {p[0], p[1], p[2]}, pp[3] = {p[0], p[1], p[2]};
@@ -340,15 +369,12 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
               const Affine um = S.vel(c, pm), up = S.vel(c, pp);
               const double us = S.value(S.it, self);
               const double mlo = rho * S.medium(clo, kN) * 0.5 * (S.value(S.it, um) + us);
-              r.add(self, -0.5 * mlo / hc);
-              r.add(um, -0.5 * mlo / hc);
+              flux(um, self, mlo, -1.0 / hc);
               if (half) {
-                const double mhi = rho * nf * us;
-                r.add(self, mhi / hc);
+                r.add(self, rho * nf * us / hc); // outflow face: the face value itself
               } else {
                 const double mhi = rho * S.medium(chi, kN) * 0.5 * (us + S.value(S.it, up));
-                r.add(self, 0.5 * mhi / hc);
-                r.add(up, 0.5 * mhi / hc);
+                flux(self, up, mhi, 1.0 / hc);
               }
             }
             for (int d = 0; d < 3; ++d) {
@@ -361,11 +387,11 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
                 a1[c] = f;
                 a0[d] = a1[d] = side > 0 ? p[d] + 1 : p[d];
                 const double vd = 0.5 * (S.value(S.it, S.vel(d, a0)) + S.value(S.it, S.vel(d, a1)));
-                const double m = rho * S.edgeAvg(c, d, p, side, kN) * vd * side * vol / hd;
+                const double m = rho * S.edgeAvg(c, d, p, side, kN) * vd;
                 PetscInt q[3] = {p[0], p[1], p[2]};
                 q[d] += side;
-                r.add(self, 0.5 * m);
-                r.add(S.vel(c, q), 0.5 * m);
+                if (side > 0) flux(self, S.vel(c, q), m, vol / hd);
+                else flux(S.vel(c, q), self, m, -vol / hd);
               }
             }
           }
