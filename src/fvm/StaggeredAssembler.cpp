@@ -232,8 +232,7 @@ void StaggeredAssembler::assemble(Mat A, Vec b, const AssemblyState &s) const {
     std::vector<PetscInt> mc;
     std::vector<PetscScalar> mv;
     void row(PetscInt lrow, int comp, Row &r) {
-      // Merge repeated columns and insert the row sorted, once: far cheaper for
-      // AIJ than many unsorted ADD_VALUES.
+      // Merge repeated columns and set the row sorted, once: cheaper for AIJ.
       merged.clear();
       for (size_t e = 0; e < r.cols.size(); ++e) merged.emplace_back(r.cols[e], r.vals[e]);
       std::sort(merged.begin(), merged.end(), [](auto &a, auto &b) { return a.first < b.first; });
@@ -243,7 +242,9 @@ void StaggeredAssembler::assemble(Mat A, Vec b, const AssemblyState &s) const {
         if (!mc.empty() && mc.back() == e.first) mv.back() += e.second;
         else mc.push_back(e.first), mv.push_back(e.second);
       }
-      MatSetValuesLocal(A, 1, &lrow, (PetscInt)mc.size(), mc.data(), mv.data(), INSERT_VALUES);
+      // ADD, not INSERT: two local (ghost) columns can be one global column,
+      // e.g. both periodic neighbours when a direction has two cells.
+      MatSetValuesLocal(A, 1, &lrow, (PetscInt)mc.size(), mc.data(), mv.data(), ADD_VALUES);
       // Local (ghosted) cell index -> owned offset in the global array.
       PetscInt cell = lrow / 4;
       PetscInt i = cell % gm[0] + gs[0], j = (cell / gm[0]) % gm[1] + gs[1], k = cell / (gm[0] * gm[1]) + gs[2];
@@ -253,6 +254,7 @@ void StaggeredAssembler::assemble(Mat A, Vec b, const AssemblyState &s) const {
   w.A = A;
   DMDAGetGhostCorners(grid_.dm(), &w.gs[0], &w.gs[1], &w.gs[2], &w.gm[0], &w.gm[1], &w.gm[2]);
   DMDAGetCorners(grid_.dm(), &w.os[0], &w.os[1], &w.os[2], &w.om[0], &w.om[1], &w.om[2]);
+  MatZeroEntries(A);
   VecGetArray(b, &w.b);
   emit(w, s);
   VecRestoreArray(b, &w.b);
