@@ -6,9 +6,11 @@ namespace app {
 
 SceneEntry permeabilityScene();
 SceneEntry porousSlabScene();
+SceneEntry tensionScene();
+SceneEntry cantileverScene();
 
 const std::vector<SceneEntry> &sceneCatalog() {
-  static const std::vector<SceneEntry> c = {permeabilityScene(), porousSlabScene()};
+  static const std::vector<SceneEntry> c = {permeabilityScene(), porousSlabScene(), tensionScene(), cantileverScene()};
   return c;
 }
 

@@ -4,3 +4,8 @@ foreach(np 1 2)
   set_tests_properties(app_bad_input_np${np} PROPERTIES TIMEOUT 300 LABELS "app;np${np}"
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
 endforeach()
+foreach(np 1 2)
+  add_test(NAME app_dem_scenes_np${np} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenes.py ${np})
+  set_tests_properties(app_dem_scenes_np${np} PROPERTIES TIMEOUT 300 LABELS "app;np${np}"
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+endforeach()

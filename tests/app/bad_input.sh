@@ -36,6 +36,22 @@ expect_refused "needs effect 'bonds'" -effects breakage
 expect_refused "unknown effect" -effects dragg
 expect_refused "-boundary_y" -boundary_y sticky
 expect_refused "-pressure_ksp_rtoll" -pressure_ksp_rtoll 1e-3
+# DEM scene: a step above the critical one, and an option of another scene
+expect_refused_in() { # expect_refused_in <opts file> "<text>" args...
+  local file=$1 want=$2; shift 2
+  local out="$work/d$RANDOM"
+  run -options_file "$src/input/$file" -output_dir "$out" "$@" >"$work/stdout" 2>"$work/stderr"
+  local rc=$?
+  if [ $rc -ne 0 ] && grep -q -- "$want" "$work/stderr" && [ ! -e "$out/summary.json" ]; then
+    pass=$((pass+1)); echo "PASS refused ($file $*): $(grep 'fibreperm: error' "$work/stderr")"
+  else
+    fail=$((fail+1)); echo "FAIL ($file $*): rc=$rc, wanted '$want'"; head -5 "$work/stderr"
+  fi
+}
+expect_refused_in tension.opts "-dem_dt" -dem_dt 1e-3
+expect_refused_in tension.opts "-inlet_velocity" -inlet_velocity 0.01
+expect_refused_in cantilever.opts "-bond_radius_ratio" -bond_radius_ratio 1.5
+expect_refused_in cantilever.opts "needs effect 'motion'" -effects_off motion
 # missing options file
 out="$work/missing"
 mpirun --oversubscribe -n "$np" "$exe" -options_file "$work/nope.opts" -output_dir "$out" >"$work/stdout" 2>"$work/stderr"

@@ -1,0 +1,67 @@
+// cantilever: one fibre, base clamped, uniform lateral load per length, no fluid.
+#include "app/DemOptions.h"
+#include "app/Scene.h"
+#include "dem/CantileverTest.h"
+
+namespace app {
+namespace {
+
+class CantileverScene : public Scene {
+public:
+  std::vector<std::string> defaultEffects() const override { return {"motion", "bonds", "damping"}; }
+  std::vector<int> grid() const override { return {}; }
+  void readOptions(OptionReader &opt) override {
+    fibre_.read(opt, 1.6e-3);
+    opt.group("cantilever scene");
+    p_.loadPerLength = opt.real("-load_per_length", 1e-4, "N/m", "uniform lateral load q along +x", 0.0, 1e300, true);
+    p_.clampedSpheres = opt.integer("-cantilever_clamped_spheres", 1, "spheres clamped at the base", 1);
+    p_.tolerance = opt.real("-cantilever_tolerance", 1e-6, "", "equilibrium: unbalanced force over load", 0.0, 1.0, true);
+    p_.maxSteps = opt.integer("-cantilever_max_steps", 20000000, "step cap to reach equilibrium", 1);
+    p_.dampingCoefficient = opt.real("-damping_coefficient", 0.7, "", "local damping alpha", 0.0, 1.0, false);
+  }
+  void setup(RunContext &ctx) override {
+    for (const char *e : {"motion", "bonds", "damping"})
+      if (!ctx.effects.has(e))
+        throw InputError(std::string("the cantilever scene finds a static deflection: effect '") + e + "' must be active");
+    fibre_.applyEffects(ctx.effects);
+    p_.fibre = fibre_.fibre;
+    p_.bond = fibre_.bond;
+    p_.dt = fibre_.dt;
+    p_.dtSafety = fibre_.dtSafety;
+  }
+  bool run(RunContext &ctx, Json &s, std::string &failure) override {
+    PetscLogStagePush(ctx.effects.stage("bonds"));
+    dem::CantileverResult r = dem::runCantilever(ctx.comm, p_);
+    PetscLogStagePop();
+    ctx.say("  DEM time step %.4g s (critical %.4g s), %ld steps\n", r.dt, r.criticalDt, r.steps);
+    if (!r.converged) {
+      failure = "cantilever did not reach static equilibrium within -cantilever_max_steps " +
+                std::to_string(p_.maxSteps) + " (raise it or -cantilever_tolerance)";
+      return false;
+    }
+    History h(ctx.comm, ctx.out.file("history.csv"), {"steps", "tip_deflection_m", "beam_theory_deflection_m"});
+    h.row({(double)r.steps, r.tipDeflection, r.beamTheoryDeflection});
+    s.set("tip_deflection_m", r.tipDeflection)
+        .set("beam_theory_deflection_m", r.beamTheoryDeflection)
+        .set("relative_error", r.relativeError)
+        .set("beam_length_m", r.length)
+        .set("youngs_modulus_Pa", r.E)
+        .set("second_moment_m4", r.I)
+        .set("load_per_length_N_per_m", r.loadPerLength)
+        .set("steps", (int)r.steps)
+        .set("dem_dt_s", r.dt)
+        .set("critical_dt_s", r.criticalDt);
+    return true;
+  }
+
+private:
+  FibreSetup fibre_;
+  dem::CantileverParams p_;
+};
+
+} // namespace
+SceneEntry cantileverScene() {
+  return {"cantilever", "one fibre, base clamped, uniform lateral load; tip deflection vs beam theory",
+          [] { return std::unique_ptr<Scene>(new CantileverScene); }};
+}
+} // namespace app

@@ -1,0 +1,44 @@
+#!/usr/bin/env python3
+"""Application tests of the DEM scenes through the executable, as a user runs
+them: the summary must carry the contract keys and agree with theory
+(tension: E = k_bn L_b and the strength within 1 %; cantilever: Euler-Bernoulli
+within 3 %). Usage: scenes.py NRANKS"""
+import json, os, subprocess, sys, tempfile
+
+exe, src = os.environ["FIBREPERM_EXE"], os.environ["FIBREPERM_SOURCE_DIR"]
+np = sys.argv[1] if len(sys.argv) > 1 else "1"
+passed = failed = 0
+
+def check(ok, what):
+    global passed, failed
+    print(("PASS " if ok else "FAIL ") + what)
+    passed, failed = passed + ok, failed + (not ok)
+
+def run(opts):
+    out = tempfile.mkdtemp()
+    p = subprocess.run(["mpirun", "--oversubscribe", "-n", np, exe, "-options_file", os.path.join(src, "input", opts),
+                        "-output_dir", out], capture_output=True, text=True)
+    if p.returncode != 0:
+        print(p.stdout, p.stderr)
+        return None, out
+    return json.load(open(os.path.join(out, "summary.json"))), out
+
+s, out = run("tension.opts")
+check(s is not None, "tension scene ran")
+if s:
+    for k in ("scene", "effects", "ranks", "grid", "wall_time_s", "converged", "youngs_modulus_Pa", "tensile_strength_Pa", "strain_at_break"):
+        check(k in s, f"tension summary has '{k}'")
+    E = 1.85e11 * 80e-6
+    check(abs(s["youngs_modulus_Pa"] / E - 1) < 0.01, f"tension modulus {s['youngs_modulus_Pa']:.6g} vs k_bn L_b {E:.6g} (1 %)")
+    check(abs(s["tensile_strength_Pa"] / 3e5 - 1) < 0.01, f"tension strength {s['tensile_strength_Pa']:.6g} vs 3e5 Pa (1 %)")
+    check(abs(s["strain_at_break"] / (3e5 / E) - 1) < 0.01, f"strain at break {s['strain_at_break']:.5g} vs sigma_t/E {3e5/E:.5g} (1 %)")
+    check(abs(s["stress_after_break_Pa"]) < 1e-9 * 3e5, f"brittle: stress after the break {s['stress_after_break_Pa']:.3g} Pa (< 1e-9 of the strength)")
+    rows = open(os.path.join(out, "history.csv")).read().split("\n")
+    check(rows[0] == "strain,stress_Pa" and len(rows) > 50, f"history.csv has the stress-strain curve ({len(rows) - 2} rows)")
+s, out = run("cantilever.opts")
+check(s is not None, "cantilever scene ran")
+if s:
+    err = s["tip_deflection_m"] / s["beam_theory_deflection_m"] - 1
+    check(abs(err) < 0.03, f"cantilever tip {s['tip_deflection_m']:.5g} m vs beam theory {s['beam_theory_deflection_m']:.5g} m ({err:+.2e}, 3 %)")
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
