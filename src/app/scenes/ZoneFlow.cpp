@@ -55,9 +55,22 @@ void ZoneFlow::setup(RunContext &ctx) {
 
 bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
   History hist(ctx.comm, ctx.out.file("history.csv"), {"iteration", "residual", "linear_iterations"});
+  const double t0 = MPI_Wtime();
+  double prev = 0;
   solver_->setMonitor([&](int it, double res, int lin) {
     hist.row({(double)it, res, (double)lin});
-    ctx.say("  picard %2d  residual %.3e  (%d linear iterations)\n", it, res, lin);
+    // Progress: residual and its rate give an estimate of the iterations left.
+    const double target = set_.solver.picardRtol, el = MPI_Wtime() - t0;
+    std::string eta = "?";
+    if (it > 1 && res < prev && res > target) {
+      const double left = std::log(res / target) / std::log(prev / res);
+      char b[32];
+      std::snprintf(b, sizeof b, "%.1f s", left * el / it);
+      eta = b;
+    } else if (res <= target) eta = "0 s";
+    prev = res;
+    ctx.say("  picard %2d  residual %.3e  (%d linear iterations)  elapsed %.2f s  left ~%s\n", it, res, lin, el,
+            eta.c_str());
   });
   PetscLogStagePush(ctx.effects.stage("flow"));
   auto rep = solver_->solveSteady(*medium_);
