@@ -21,13 +21,19 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
   fluid.density = opt.real("-fluid_density", 1000.0, "kg/m^3", "fluid density rho_f", 0.0, 1e300, true);
   fluid.viscosity = opt.real("-fluid_viscosity", 1e-3, "Pa s", "dynamic viscosity mu_f", 0.0, 1e300, true);
   fluid.convection = opt.flag("-flow_convection", true, "keep the convective term rho div(n U U)");
-  fluid.deferredCorrection =
-      opt.text("-flow_convection_matrix", "central", "convection in the matrix: central, or upwind with central by deferred correction",
-               {"central", "upwind_dc"}) == "upwind_dc";
+  const std::string scheme = opt.text("-flow_convection_scheme", "hybrid",
+                                      "hybrid: central where the cell Peclet number <= 2, else upwind; central; "
+                                      "central_deferred: central via upwind matrix and deferred correction",
+                                      {"hybrid", "central", "central_deferred"});
+  fluid.scheme = scheme == "central"            ? fvm::FluidProperties::Convection::Central
+                 : scheme == "central_deferred" ? fvm::FluidProperties::Convection::CentralDeferred
+                                                : fvm::FluidProperties::Convection::Hybrid;
   opt.group("Flow solver");
   solver.linearRtol = opt.real("-flow_linear_rtol", 1e-8, "", "relative tolerance of each saddle-point solve", 0, 1, true);
   solver.linearMaxIt = opt.integer("-flow_linear_max_it", 500, "iteration cap of each saddle-point solve", 1);
   solver.picardRtol = opt.real("-flow_picard_rtol", 1e-8, "", "steady solve: nonlinear residual target", 0, 1, true);
+  solver.picardLinearRtol = opt.real("-flow_picard_linear_rtol", 1e-3, "",
+                                     "steady solve: residual reduction asked of each inexact linear solve", 0, 1, true);
   solver.picardMaxIt = opt.integer("-flow_picard_max_it", 50, "steady solve: Picard iteration cap", 1);
   solver.cfl = opt.real("-flow_cfl", 0.5, "", "transient solve: time step = cfl * min(h/|u|)", 0, 10, true);
   const std::string schur =

@@ -8,7 +8,10 @@ struct FluidProperties {
   double density = 1000.0;  // rho_f, kg/m^3
   double viscosity = 1e-3;  // mu_f, Pa s
   bool convection = true;   // keep rho div(n U U); off gives the (Darcy-)Brinkman-Stokes limit
-  bool deferredCorrection = false; // convection: upwind in the matrix, central by deferred correction
+  // Convection scheme: Hybrid = central where the cell Peclet number |rho n u| h/(mu n) <= 2,
+  // upwind where it is larger (bounded, an M-matrix); Central = central everywhere;
+  // CentralDeferred = central solution, upwind matrix plus deferred correction.
+  enum class Convection { Hybrid, Central, CentralDeferred } scheme = Convection::Hybrid;
 };
 
 // Inlet (x = 0): prescribed superficial normal velocity, no tangential velocity.

@@ -205,7 +205,7 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
     }
     setupKsp(dt);
     // Inexact Picard: each linear solve only needs to beat the nonlinear target.
-    if (!linear) KSPSetTolerances(ksp_, std::max(set_.linearRtol, 1e-3), 0.1 * set_.picardRtol * bnorm, PETSC_DEFAULT,
+    if (!linear) KSPSetTolerances(ksp_, std::max(set_.linearRtol, set_.picardLinearRtol), 0.1 * set_.picardRtol * bnorm, PETSC_DEFAULT,
                                   set_.linearMaxIt);
     KSPSolve(ksp_, b_, x_);
     KSPConvergedReason reason;

@@ -22,6 +22,7 @@ struct SolverSettings {
   int linearMaxIt = 500;      // outer KSP iteration cap
   double picardRtol = 1e-8;   // nonlinear residual target (relative to the right-hand side)
   int picardMaxIt = 50;       // Picard iteration cap
+  double picardLinearRtol = 1e-3; // inexact Picard: reduction asked of each linear solve
   double cfl = 0.5;           // transient: time step = cfl * min(h/|u|)
   bool brinkmanSchur = true;  // Cahouet-Chabard Schur preconditioner (false: PETSc's selfp)
   bool reusePreconditioner = true; // keep it across Picard iterations / steps while iterations stay low

@@ -1,6 +1,7 @@
 #include "fvm/StaggeredAssembler.h"
 #include "fvm/Medium.h"
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace fvm {
@@ -342,23 +343,27 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
               r.add(S.vel(c, q), -a);
             }
           }
-          // convection, div(rho n u u): central fluxes by deferred correction. The
-          // matrix holds the upwind flux (an M-matrix that multigrid likes); the
-          // difference central - upwind at the current iterate goes to the
-          // right-hand side, so the converged Picard solution is the central one.
+          // convection, div(rho n u u), Picard-linearised (advecting mass flux from
+          // the iterate). Schemes: see FluidProperties::Convection.
           if (conv) {
-            const bool dc = fluid_.deferredCorrection;
-            auto flux = [&](const Affine &lo, const Affine &hi, double mass, double w) {
-              if (!dc) { // central in the matrix
+            using Scheme = FluidProperties::Convection;
+            const Scheme scheme = fluid_.scheme;
+            // Face flux m*u_face through a face of the control volume, weight w in the row;
+            // n and h give the cell Peclet number for the hybrid switch.
+            auto flux = [&](const Affine &lo, const Affine &hi, double mass, double w, double n, double h) {
+              const double mp = std::max(mass, 0.0), mm = std::min(mass, 0.0);
+              const bool upwind = scheme == Scheme::Hybrid && std::fabs(mass) * h > 2.0 * mu * n;
+              if (scheme == Scheme::Central || (scheme == Scheme::Hybrid && !upwind)) {
                 r.add(lo, 0.5 * w * mass);
                 r.add(hi, 0.5 * w * mass);
                 return;
               }
-              const double mp = std::max(mass, 0.0), mm = std::min(mass, 0.0);
               r.add(lo, w * mp);
               r.add(hi, w * mm);
-              const double vl = S.value(S.it, lo), vh = S.value(S.it, hi);
-              r.rhs -= w * (0.5 * mass * (vl + vh) - (mp * vl + mm * vh));
+              if (scheme == Scheme::CentralDeferred) { // central - upwind at the iterate, to the right side
+                const double vl = S.value(S.it, lo), vh = S.value(S.it, hi);
+                r.rhs -= w * (0.5 * mass * (vl + vh) - (mp * vl + mm * vh));
+              }
             };
             // along c: fluxes at the cell centres f-1 and f (or at the outlet face itself)
             {
@@ -371,12 +376,12 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
               const Affine um = S.vel(c, pm), up = S.vel(c, pp);
               const double us = S.value(S.it, self);
               const double mlo = rho * S.medium(clo, kN) * 0.5 * (S.value(S.it, um) + us);
-              flux(um, self, mlo, -1.0 / hc);
+              flux(um, self, mlo, -1.0 / hc, S.medium(clo, kN), hc);
               if (half) {
                 r.add(self, rho * nf * us / hc); // outflow face: the face value itself
               } else {
                 const double mhi = rho * S.medium(chi, kN) * 0.5 * (us + S.value(S.it, up));
-                flux(self, up, mhi, 1.0 / hc);
+                flux(self, up, mhi, 1.0 / hc, S.medium(chi, kN), hc);
               }
             }
             for (int d = 0; d < 3; ++d) {
@@ -389,11 +394,11 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
                 a1[c] = f;
                 a0[d] = a1[d] = side > 0 ? p[d] + 1 : p[d];
                 const double vd = 0.5 * (S.value(S.it, S.vel(d, a0)) + S.value(S.it, S.vel(d, a1)));
-                const double m = rho * S.edgeAvg(c, d, p, side, kN) * vd;
+                const double ne = S.edgeAvg(c, d, p, side, kN), m = rho * ne * vd;
                 PetscInt q[3] = {p[0], p[1], p[2]};
                 q[d] += side;
-                if (side > 0) flux(self, S.vel(c, q), m, vol / hd);
-                else flux(S.vel(c, q), self, m, -vol / hd);
+                if (side > 0) flux(self, S.vel(c, q), m, vol / hd, ne, hd);
+                else flux(S.vel(c, q), self, m, -vol / hd, ne, hd);
               }
             }
           }
