@@ -39,6 +39,8 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
   const std::string schur =
       opt.text("-flow_schur", "brinkman", "Schur complement preconditioner", {"brinkman", "selfp"});
   solver.brinkmanSchur = schur == "brinkman";
+  solver.schurConvectionWeight = opt.real("-flow_schur_convection_weight", 1.0, "",
+                                          "weight of rho n |u|/h in the Brinkman Schur preconditioner", 0.0);
   if (opt.helpOnly()) return;
   // A geometric pressure multigrid must be able to halve every direction per level.
   char pc[64] = "";

@@ -20,6 +20,8 @@ public:
   BrinkmanSchur &operator=(const BrinkmanSchur &) = delete;
   // Rebuild L and the Stokes diagonal from the medium (dt = 0: steady).
   void update(Vec mediumLocal, double dt);
+  // Convective rate |u|/h of the current iterate (1/s), 0 without convection.
+  void setConvectionRate(double r) { convRate_ = r; }
   // Turn a PC (the Schur block's) into this preconditioner.
   void attach(PC pc);
   Mat operatorL() const { return L_; }
@@ -33,6 +35,7 @@ private:
   Mat L_ = nullptr;
   Vec diag_ = nullptr, tmp_ = nullptr;
   KSP inner_ = nullptr;
+  double convRate_ = 0;
 };
 
 } // namespace fvm

@@ -95,6 +95,16 @@ void FlowSolver::configureKsp() {
   KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE); // Picard and time steps start from the last state
 }
 
+double FlowSolver::convectiveRate() const {
+  double rate = 0;
+  for (int c = 0; c < 3; ++c) {
+    PetscReal m;
+    VecStrideNorm(x_, c, NORM_INFINITY, &m);
+    rate = std::max(rate, m / grid_.h(c));
+  }
+  return rate;
+}
+
 double FlowSolver::cflStep(double dtMax) const {
   double rate = 0;
   for (int c = 0; c < 3; ++c) {
@@ -116,6 +126,8 @@ void FlowSolver::setupKsp(double dt) {
   ++rebuilds_;
   if (schur_) {
     PetscLogEventBegin(events().schur, 0, 0, 0, 0);
+    const bool conv = asm_.fluid().convection && asm_.fluid().density > 0;
+    schur_->setConvectionRate(conv ? set_.schurConvectionWeight * convectiveRate() : 0.0);
     schur_->update(medLocal_, dt);
     PetscLogEventEnd(events().schur, 0, 0, 0, 0);
   }

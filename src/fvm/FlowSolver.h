@@ -25,6 +25,7 @@ struct SolverSettings {
   double picardLinearRtol = 1e-3; // inexact Picard: reduction asked of each linear solve
   double cfl = 0.5;           // transient: time step = cfl * min(h/|u|)
   bool brinkmanSchur = true;  // Cahouet-Chabard Schur preconditioner (false: PETSc's selfp)
+  double schurConvectionWeight = 1.0; // Oseen term rho n |u|/h added to beta' in the Schur preconditioner
   bool reusePreconditioner = true; // keep it across Picard iterations / steps while iterations stay low
 };
 
@@ -66,6 +67,8 @@ public:
   SolveReport step(Medium &medium, double dt);
   // Largest stable/accurate step for the current state: cfl * min h/|u|, capped by dtMax.
   double cflStep(double dtMax) const;
+  // max over faces of |u|/h (1/s).
+  double convectiveRate() const;
 
   Vec state() const { return x_; } // [u v w p] on the staggered DMDA
   const mesh::Grid &grid() const { return grid_; }
