@@ -1,6 +1,7 @@
 #include "fvm/BrinkmanSchur.h"
 #include "fvm/FlowSolver.h"
 #include <algorithm>
+#include <vector>
 
 namespace fvm {
 
@@ -14,13 +15,65 @@ BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &flui
   KSPCreate(grid.decomposition().comm(), &inner_);
   KSPSetOptionsPrefix(inner_, "pressure_");
   KSPSetType(inner_, KSPPREONLY);
-  KSPSetDM(inner_, dm1_);
-  KSPSetDMActive(inner_, PETSC_FALSE);
   PC pc;
   KSPGetPC(inner_, &pc);
   PCSetType(pc, PCHYPRE);
   setHypreDefaults("-pressure_");
   KSPSetFromOptions(inner_);
+  PetscBool isMG;
+  PetscObjectTypeCompare((PetscObject)pc, PCMG, &isMG);
+  if (isMG) buildHierarchy(pc);
+}
+
+// Geometric multigrid for L: cell-centred halving (PETSc 3.18's DMDA coarsening is
+// vertex-based), piecewise-constant prolongation, Galerkin coarse operators. The
+// coarse DMDAs get PETSc's own split, so any rank layout works; columns are mapped
+// through the coarse grid's AO.
+void BrinkmanSchur::buildHierarchy(PC pc) {
+  PetscInt levels;
+  PCMGGetLevels(pc, &levels);
+  if (levels < 2) return;
+  MPI_Comm comm = grid_.decomposition().comm();
+  mesh::Int3 fine = grid_.cells();
+  DM fineDM = dm1_;
+  for (PetscInt l = levels - 1; l >= 1; --l) {
+    mesh::Int3 coarse{fine[0] / 2, fine[1] / 2, fine[2] / 2};
+    DMBoundaryType bt[3];
+    for (int d = 0; d < 3; ++d) bt[d] = grid_.periodic(d) ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE;
+    DM cdm;
+    DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_STAR, coarse[0], coarse[1], coarse[2], PETSC_DECIDE,
+                 PETSC_DECIDE, PETSC_DECIDE, 1, 1, nullptr, nullptr, nullptr, &cdm);
+    DMSetUp(cdm);
+    PetscInt xs, ys, zs, xm, ym, zm;
+    DMDAGetCorners(fineDM, &xs, &ys, &zs, &xm, &ym, &zm);
+    std::vector<PetscInt> cols;
+    cols.reserve((size_t)xm * ym * zm);
+    for (PetscInt k = zs; k < zs + zm; ++k)
+      for (PetscInt j = ys; j < ys + ym; ++j)
+        for (PetscInt i = xs; i < xs + xm; ++i) cols.push_back(i / 2 + coarse[0] * (j / 2 + coarse[1] * (k / 2)));
+    AO ao;
+    DMDAGetAO(cdm, &ao);
+    AOApplicationToPetsc(ao, (PetscInt)cols.size(), cols.data());
+    Vec cv;
+    DMCreateGlobalVector(cdm, &cv);
+    PetscInt nc;
+    VecGetLocalSize(cv, &nc);
+    VecDestroy(&cv);
+    Mat P;
+    MatCreateAIJ(comm, (PetscInt)cols.size(), nc, PETSC_DETERMINE, PETSC_DETERMINE, 1, nullptr, 1, nullptr, &P);
+    PetscInt r0;
+    MatGetOwnershipRange(P, &r0, nullptr);
+    for (size_t r = 0; r < cols.size(); ++r) MatSetValue(P, r0 + (PetscInt)r, cols[r], 1.0, INSERT_VALUES);
+    MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY);
+    MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY);
+    PCMGSetInterpolation(pc, l, P);
+    MatDestroy(&P);
+    if (fineDM != dm1_) DMDestroy(&fineDM);
+    fineDM = cdm;
+    fine = coarse;
+  }
+  if (fineDM != dm1_) DMDestroy(&fineDM);
+  PCMGSetGalerkin(pc, PC_MG_GALERKIN_BOTH);
 }
 
 BrinkmanSchur::~BrinkmanSchur() {

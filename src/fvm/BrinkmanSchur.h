@@ -29,6 +29,7 @@ public:
 
 private:
   static PetscErrorCode apply(PC pc, Vec r, Vec z);
+  void buildHierarchy(PC pc);
   const mesh::Grid &grid_;
   FluidProperties fluid_;
   DM dm1_ = nullptr;

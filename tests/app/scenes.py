@@ -14,10 +14,10 @@ def check(ok, what):
     print(("PASS " if ok else "FAIL ") + what)
     passed, failed = passed + ok, failed + (not ok)
 
-def run(opts):
+def run(opts, *extra):
     out = tempfile.mkdtemp()
     p = subprocess.run(["mpirun", "--oversubscribe", "-n", np, exe, "-options_file", os.path.join(src, "input", opts),
-                        "-output_dir", out], capture_output=True, text=True)
+                        "-output_dir", out, *extra], capture_output=True, text=True)
     if p.returncode != 0:
         print(p.stdout, p.stderr)
         return None, out
@@ -40,5 +40,15 @@ check(s is not None, "cantilever scene ran")
 if s:
     err = s["tip_deflection_m"] / s["beam_theory_deflection_m"] - 1
     check(abs(err) < 0.03, f"cantilever tip {s['tip_deflection_m']:.5g} m vs beam theory {s['beam_theory_deflection_m']:.5g} m ({err:+.2e}, 3 %)")
+# The fluid scene with each pressure-block multigrid: Darcy drop within 0.5 %, fields for ParaView.
+for extra in ([], ["-pressure_pc_type", "mg", "-pressure_pc_mg_levels", "3"], ["-pressure_pc_type", "gamg"]):
+    s, out = run("porous_slab.opts", *extra)
+    tag = " ".join(extra) or "default hypre"
+    check(s is not None and s["converged"], f"porous_slab ({tag}) converged")
+    if s:
+        check(abs(s["darcy_relative_error"]) < 5e-3, f"porous_slab ({tag}) Darcy drop error {s['darcy_relative_error']:+.2e} (0.5 %)")
+        xmf = open(os.path.join(out, "fields.xmf")).read()
+        check(os.path.getsize(os.path.join(out, "fields.h5")) > 0 and "3DCoRectMesh" in xmf and 'Name="velocity"' in xmf,
+              f"porous_slab ({tag}) wrote fields.h5 + fields.xmf")
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
