@@ -313,7 +313,28 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
               r.addCol(S.pressureCol(hi), nf / hc);
             }
           }
-          // viscous term, -div(n mu grad u), along c (between cell centres)
+          // Transport: viscous -div(n mu grad u) and convection div(rho n u u), the
+          // latter Picard-linearised (advecting mass flux from the iterate; schemes:
+          // FluidProperties::Convection). Each control-volume face is visited once.
+          using Scheme = FluidProperties::Convection;
+          // Convective face flux m*u_face, weight w in the row; n, h give the cell Peclet number.
+          auto flux = [&](const Affine &lo, const Affine &hi, double mass, double w, double n, double h) {
+            const double mp = std::max(mass, 0.0), mm = std::min(mass, 0.0);
+            const Scheme scheme = fluid_.scheme;
+            const bool upwind = scheme == Scheme::Hybrid && std::fabs(mass) * h > 2.0 * mu * n;
+            if (scheme == Scheme::Central || (scheme == Scheme::Hybrid && !upwind)) {
+              r.add(lo, 0.5 * w * mass);
+              r.add(hi, 0.5 * w * mass);
+              return;
+            }
+            r.add(lo, w * mp);
+            r.add(hi, w * mm);
+            if (scheme == Scheme::CentralDeferred) { // central - upwind at the iterate, to the right side
+              const double vl = S.value(S.it, lo), vh = S.value(S.it, hi);
+              r.rhs -= w * (0.5 * mass * (vl + vh) - (mp * vl + mm * vh));
+            }
+          };
+          // along c: faces at the cell centres f-1 and f (the outlet face itself when half)
           {
             PetscInt pm[3] = {p[0], p[1], p[2]}, pp[3] = {p[0], p[1], p[2]};
             pm[c] = f - 1;
@@ -321,84 +342,43 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
             PetscInt clo[3] = {i, j, k}, chi[3] = {i, j, k};
             clo[c] = f - 1;
             chi[c] = f;
-            const double alo = mu * S.medium(clo, kN) / (hc * hc);
-            // lower flux: alo (u_f - u_{f-1})
-            r.add(self, alo);
-            r.add(S.vel(c, pm), -alo);
-            if (!half) {
-              const double ahi = mu * S.medium(chi, kN) / (hc * hc);
-              r.add(self, ahi);
-              r.add(S.vel(c, pp), -ahi);
+            const Affine um = S.vel(c, pm);
+            const double nlo = S.medium(clo, kN);
+            r.add(self, mu * nlo / (hc * hc)); // lower viscous flux: mu n (u_f - u_{f-1})/h
+            r.add(um, -mu * nlo / (hc * hc));
+            const double us = conv ? S.value(S.it, self) : 0.0;
+            if (conv) flux(um, self, rho * nlo * 0.5 * (S.value(S.it, um) + us), -1.0 / hc, nlo, hc);
+            if (half) {
+              if (conv) r.add(self, rho * nf * us / hc); // outflow: the face value itself; no viscous flux
+            } else {
+              const Affine up = S.vel(c, pp);
+              const double nhi = S.medium(chi, kN);
+              r.add(self, mu * nhi / (hc * hc));
+              r.add(up, -mu * nhi / (hc * hc));
+              if (conv) flux(self, up, rho * nhi * 0.5 * (us + S.value(S.it, up)), 1.0 / hc, nhi, hc);
             }
           }
-          // viscous term across the other directions (through edges)
+          // across the other directions, through the edges
           for (int d = 0; d < 3; ++d) {
             if (d == c) continue;
             const double hd = S.h[d];
             for (int side = -1; side <= 1; side += 2) {
               PetscInt q[3] = {p[0], p[1], p[2]};
               q[d] += side;
-              const double a = vol * mu * S.edgeAvg(c, d, p, side, kN) / (hd * hd);
+              const Affine uq = S.vel(c, q);
+              const double ne = S.edgeAvg(c, d, p, side, kN);
+              const double a = vol * mu * ne / (hd * hd);
               r.add(self, a);
-              r.add(S.vel(c, q), -a);
-            }
-          }
-          // convection, div(rho n u u), Picard-linearised (advecting mass flux from
-          // the iterate). Schemes: see FluidProperties::Convection.
-          if (conv) {
-            using Scheme = FluidProperties::Convection;
-            const Scheme scheme = fluid_.scheme;
-            // Face flux m*u_face through a face of the control volume, weight w in the row;
-            // n and h give the cell Peclet number for the hybrid switch.
-            auto flux = [&](const Affine &lo, const Affine &hi, double mass, double w, double n, double h) {
-              const double mp = std::max(mass, 0.0), mm = std::min(mass, 0.0);
-              const bool upwind = scheme == Scheme::Hybrid && std::fabs(mass) * h > 2.0 * mu * n;
-              if (scheme == Scheme::Central || (scheme == Scheme::Hybrid && !upwind)) {
-                r.add(lo, 0.5 * w * mass);
-                r.add(hi, 0.5 * w * mass);
-                return;
-              }
-              r.add(lo, w * mp);
-              r.add(hi, w * mm);
-              if (scheme == Scheme::CentralDeferred) { // central - upwind at the iterate, to the right side
-                const double vl = S.value(S.it, lo), vh = S.value(S.it, hi);
-                r.rhs -= w * (0.5 * mass * (vl + vh) - (mp * vl + mm * vh));
-              }
-            };
-            // along c: fluxes at the cell centres f-1 and f (or at the outlet face itself)
-            {
-              PetscInt pm[3] = {p[0], p[1], p[2]}, pp[3] = {p[0], p[1], p[2]};
-              pm[c] = f - 1;
-              pp[c] = f + 1;
-              PetscInt clo[3] = {i, j, k}, chi[3] = {i, j, k};
-              clo[c] = f - 1;
-              chi[c] = f;
-              const Affine um = S.vel(c, pm), up = S.vel(c, pp);
-              const double us = S.value(S.it, self);
-              const double mlo = rho * S.medium(clo, kN) * 0.5 * (S.value(S.it, um) + us);
-              flux(um, self, mlo, -1.0 / hc, S.medium(clo, kN), hc);
-              if (half) {
-                r.add(self, rho * nf * us / hc); // outflow face: the face value itself
-              } else {
-                const double mhi = rho * S.medium(chi, kN) * 0.5 * (us + S.value(S.it, up));
-                flux(self, up, mhi, 1.0 / hc, S.medium(chi, kN), hc);
-              }
-            }
-            for (int d = 0; d < 3; ++d) {
-              if (d == c) continue;
-              const double hd = S.h[d];
-              for (int side = -1; side <= 1; side += 2) {
+              r.add(uq, -a);
+              if (conv) {
                 // transport velocity (component d) on this edge: mean of the two d-faces
                 PetscInt a0[3] = {p[0], p[1], p[2]}, a1[3] = {p[0], p[1], p[2]};
                 a0[c] = f - 1;
                 a1[c] = f;
                 a0[d] = a1[d] = side > 0 ? p[d] + 1 : p[d];
                 const double vd = 0.5 * (S.value(S.it, S.vel(d, a0)) + S.value(S.it, S.vel(d, a1)));
-                const double ne = S.edgeAvg(c, d, p, side, kN), m = rho * ne * vd;
-                PetscInt q[3] = {p[0], p[1], p[2]};
-                q[d] += side;
-                if (side > 0) flux(self, S.vel(c, q), m, vol / hd, ne, hd);
-                else flux(S.vel(c, q), self, m, -vol / hd, ne, hd);
+                if (side > 0) flux(self, uq, rho * ne * vd, vol / hd, ne, hd);
+                else flux(uq, self, rho * ne * vd, -vol / hd, ne, hd);
               }
             }
           }
