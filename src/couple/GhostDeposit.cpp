@@ -1,0 +1,60 @@
+#include "couple/GhostDeposit.h"
+#include <sstream>
+#include <stdexcept>
+
+namespace couple {
+
+GhostDeposit::GhostDeposit(const mesh::Grid &grid, PetscInt dof) : dof_(dof) {
+  dm_ = grid.createCompatible(dof);
+  DMDAStencilType st;
+  PetscInt sw;
+  DMDAGetInfo(dm_, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &sw, nullptr, nullptr,
+              nullptr, &st);
+  if (st != DMDA_STENCIL_BOX || sw < 1) throw std::logic_error("deposition needs a BOX stencil of width >= 1");
+  DMCreateLocalVector(dm_, &local_);
+  DMCreateGlobalVector(dm_, &global_);
+  PetscInt m[3];
+  DMDAGetGhostCorners(dm_, &gs_[0], &gs_[1], &gs_[2], &m[0], &m[1], &m[2]);
+  for (int d = 0; d < 3; ++d) ge_[d] = gs_[d] + m[d];
+}
+
+GhostDeposit::~GhostDeposit() {
+  if (a_) DMDAVecRestoreArrayDOF(dm_, local_, &a_);
+  VecDestroy(&local_);
+  VecDestroy(&global_);
+  DMDestroy(&dm_);
+}
+
+void GhostDeposit::begin() {
+  VecSet(local_, 0.0);
+  outside_ = 0;
+  scratch_.assign(dof_, 0.0);
+  DMDAVecGetArrayDOF(dm_, local_, &a_);
+}
+
+PetscScalar *GhostDeposit::at(PetscInt i, PetscInt j, PetscInt k) {
+  const PetscInt c[3] = {i, j, k};
+  for (int d = 0; d < 3; ++d)
+    if (c[d] < gs_[d] || c[d] >= ge_[d]) {
+      ++outside_;
+      return scratch_.data();
+    }
+  return a_[k][j][i];
+}
+
+void GhostDeposit::finish() {
+  DMDAVecRestoreArrayDOF(dm_, local_, &a_);
+  a_ = nullptr;
+  VecSet(global_, 0.0);
+  DMLocalToGlobal(dm_, local_, ADD_VALUES, global_);
+  long total = 0;
+  MPI_Allreduce(&outside_, &total, 1, MPI_LONG, MPI_SUM, PetscObjectComm((PetscObject)dm_));
+  if (total) {
+    std::ostringstream s;
+    s << total << " particle-cell contribution(s) fell outside the owning rank's ghost layer: particles must be "
+      << "on their owner rank (migrate before coupling) and reach at most one cell beyond it";
+    throw std::runtime_error(s.str());
+  }
+}
+
+} // namespace couple

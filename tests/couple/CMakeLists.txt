@@ -1,0 +1,5 @@
+foreach(t voidfraction)
+  add_executable(test_couple_${t} test_${t}.cpp)
+  target_link_libraries(test_couple_${t} PRIVATE fibreperm_couple)
+endforeach()
+fibreperm_add_mpi_test(NAME couple_voidfraction COMMAND test_couple_voidfraction RANKS 1 2 3 LABELS couple TIMEOUT 60)
