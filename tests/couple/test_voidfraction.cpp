@@ -147,6 +147,9 @@ static void onGrid(Checker &ck) {
   spec.sideZ = mesh::SideKind::Wall;
   mesh::Grid grid(PETSC_COMM_WORLD, spec, 1);
   const double h = 1e-3;
+  const auto pr = grid.decomposition().procs();
+  say("  grid 12x6x6, ranks per direction %d x %d x %d, first x cut at %g h\n", pr[0], pr[1], pr[2],
+      grid.decomposition().cuts(0)[1] / h);
   std::vector<Sphere> all = {
       {{6.0 * h, 3.0 * h, 3.0 * h}, 0.8 * h},    // on the x = 6 plane: a rank boundary for 2 ranks, a corner
       {{4.02 * h, 2.5 * h, 2.5 * h}, 0.6 * h},   // on x = 4: a rank boundary for 3 ranks
