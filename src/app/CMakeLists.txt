@@ -1,7 +1,7 @@
 add_library(fibreperm_app Options.cpp Effects.cpp Output.cpp Scene.cpp FluidOptions.cpp
             scenes/ZoneFlow.cpp scenes/PorousSlabScene.cpp scenes/PermeabilityScene.cpp
             DemOptions.cpp scenes/TensionScene.cpp scenes/CantileverScene.cpp)
-target_link_libraries(fibreperm_app PUBLIC fibreperm_fvm fibreperm_dem)
+target_link_libraries(fibreperm_app PUBLIC fibreperm_couple)
 add_executable(fibreperm main.cpp)
 target_link_libraries(fibreperm PRIVATE fibreperm_app)
 set_target_properties(fibreperm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,12 +1,23 @@
-// permeability: transverse flow through a bundle of parallel fibres (seed Fig. 2-3).
-// Until the particle coupling lands, the bundle is a homogeneous bed of the
-// fibres' spheres: its number density follows from the cylinder porosity, and
-// its drag from the Di Felice closure evaluated per cell (velocity dependent).
+// permeability: transverse flow through a bundle of parallel fibres, both ends
+// fixed (seed Fig. 2-3). The fibres are chains of spheres along z; with both
+// ends fixed and no `motion` they are fixed geometry: the void fraction is
+// computed once, the drag coefficients follow the flow inside the steady
+// (Picard) solve, and no DEM integration runs.
+//   -bundle_model particles   (default) spheres, exact void fraction (seed eq. 5), Di Felice drag per sphere
+//   -bundle_model homogeneous a uniform bed with the same sphere number density (no particles)
 #include "app/scenes/ZoneFlow.h"
 #include "couple/DiFelice.h"
+#include "couple/Exchange.h"
+#include "couple/FluidForces.h"
+#include "couple/Interpolation.h"
+#include "couple/VoidFraction.h"
+#include "dem/FibreBuilder.h"
+#include <cmath>
 
 namespace app {
 namespace {
+
+const double kPi = 3.14159265358979323846;
 
 class PermeabilityScene : public ZoneFlow {
 public:
@@ -15,20 +26,35 @@ public:
     mesh::GridSpec def;
     def.length = {0.015, 0.0008, 0.0008};
     def.cells = {96, 4, 4};
-    def.sideY = def.sideZ = mesh::SideKind::Slip;
+    def.sideY = mesh::SideKind::Periodic;
+    def.sideZ = mesh::SideKind::Slip;
     readCommon(opt, def);
     opt.group("Fibres and bundle");
     d_ = opt.real("-fibre_diameter", 80e-6, "m", "fibre (sphere) diameter d", 0.0, 1e300, true);
     n_ = opt.real("-fibre_porosity", 0.65, "", "bundle porosity, fibre volume counted as cylinders", 0.0, 1.0, true);
     s_ = opt.real("-fibre_sphere_spacing", 1.0, "", "sphere centre distance over d", 0.5, 1e300, false);
     thickness_ = opt.real("-bundle_thickness", 0.005, "m", "bundle extent along the flow, centred in x", 0.0, 1e300, true);
+    model_ = opt.text("-bundle_model", "particles", "fibres as spheres, or a homogeneous bed of the same spheres",
+                      {"particles", "homogeneous"});
+    if (model_ == "particles" || opt.helpOnly()) {
+      length_ = opt.real("-fibre_length", 0.0, "m", "fibre length along z; 0: the domain height Lz", 0.0);
+      arrangement_ = opt.text("-fibre_arrangement", "square", "fibre layout in the bundle", {"square", "hexagonal", "random"});
+      seed_ = opt.integer("-fibre_seed", 1, "seed of the random arrangement", 0);
+      vfMethod_ = opt.text("-couple_voidfraction", "exact", "void fraction: sphere-cell volumes", {"exact", "centre", "divided"});
+      floor_ = opt.real("-couple_porosity_floor", 0.05, "", "lowest porosity a cell may take (hits are counted)", 0.0, 1.0, true);
+    }
     if (opt.helpOnly()) return;
     if (n_ >= 1.0) throw InputError("-fibre_porosity = 1 leaves no fibres: it must be < 1");
-    // Spheres per volume and the porosity the fluid sees (sphere volume, not cylinder).
-    numberDensity_ = 4.0 * (1.0 - n_) / (3.14159265358979323846 * d_ * d_ * d_ * s_);
-    fluidPorosity_ = 1.0 - numberDensity_ * 3.14159265358979323846 * d_ * d_ * d_ / 6.0;
+    numberDensity_ = 4.0 * (1.0 - n_) / (kPi * d_ * d_ * d_ * s_);
+    fluidPorosity_ = 1.0 - numberDensity_ * kPi * d_ * d_ * d_ / 6.0;
     if (fluidPorosity_ <= 0) throw InputError("-fibre_sphere_spacing too small for -fibre_porosity: spheres overfill the bundle");
+    if (model_ == "particles") {
+      if (length_ == 0) length_ = set_.grid.length[2];
+      if (length_ > set_.grid.length[2] * (1 + 1e-12))
+        throw InputError("-fibre_length " + fmt(length_) + " m does not fit in -domain_size Lz = " + fmt(set_.grid.length[2]) + " m");
+    }
   }
+  // Homogeneous model (also the zone ZoneFlow would build).
   void zoneCell(double &n, double &beta) const override {
     n = fluidPorosity_;
     beta = zoneBeta(fluidPorosity_, 0.0);
@@ -37,19 +63,112 @@ public:
   double zoneBeta(double n, double slip) const override {
     return numberDensity_ * couple::DiFelice::coefficient(d_, n, slip, set_.fluid.density, set_.fluid.viscosity);
   }
+  void buildMedium(RunContext &ctx) override {
+    if (model_ == "homogeneous") return ZoneFlow::buildMedium(ctx);
+    buildParticles(ctx);
+  }
   void results(Json &s, double dp) const override {
     const double K = set_.inletVelocity * set_.fluid.viscosity * thickness_ / dp;
     s.set("porosity", n_)
-        .set("fluid_porosity", fluidPorosity_)
         .set("fibre_diameter", d_)
         .set("bundle_thickness", thickness_)
-        .set("bundle_model", "homogeneous Di Felice bed (particle coupling pending)")
+        .set("bundle_model", model_)
         .set("permeability_m2", K)
         .set("dimensionless_permeability", K / (d_ * d_));
+    if (model_ == "homogeneous") s.set("fluid_porosity", fluidPorosity_);
+  }
+  void extraResults(Json &s) const override {
+    if (model_ != "particles") return;
+    s.set("fibres", (int)layout_.centres.size())
+        .set("spheres", (int)globalSpheres_)
+        .set("achieved_porosity", layout_.porosity)
+        .set("fibre_arrangement", arrangement_)
+        .set("voidfraction_method", vfMethod_)
+        .set("porosity_floor_hits", (int)vfReport_.floorHits)
+        .set("min_cell_porosity", vfReport_.minPorosity)
+        .set("solid_volume_error", vfReport_.solidVolume / vfReport_.particleVolume - 1);
   }
 
 private:
-  double d_ = 80e-6, n_ = 0.65, s_ = 1.0, numberDensity_ = 0, fluidPorosity_ = 1;
+  void buildParticles(RunContext &ctx) {
+    // Layout of the fibre axes, then the spheres this rank owns.
+    dem::FibreSpec f;
+    f.diameter = d_;
+    f.length = length_;
+    f.spacingRatio = s_;
+    f.ends = dem::EndCondition::BothFixed;
+    dem::BundleSpec b;
+    b.domain = {set_.grid.length[0], set_.grid.length[1], set_.grid.length[2]};
+    b.porosity = n_;
+    b.thickness = thickness_;
+    b.arrangement = arrangement_ == "square" ? dem::Arrangement::Square
+                    : arrangement_ == "hexagonal" ? dem::Arrangement::Hexagonal
+                                                  : dem::Arrangement::Random;
+    b.seed = (uint64_t)seed_;
+    b.periodicY = grid_->periodic(1);
+    try {
+      layout_ = dem::layoutBundle(f, b);
+    } catch (const std::invalid_argument &e) {
+      throw InputError(std::string("-fibre_porosity/-fibre_arrangement: ") + e.what());
+    }
+    const mesh::Decomposition &dec = grid_->decomposition();
+    const double r = 0.5 * d_, zBase = 0.5 * (set_.grid.length[2] - length_);
+    x_.clear();
+    r_.clear();
+    for (auto &c : layout_.centres)
+      for (int k = 0; k < layout_.spheresPerFibre; ++k) {
+        double p[3] = {c[0], c[1], zBase + r + k * layout_.spacing};
+        if (dec.ownerOf(p) != dec.rank()) continue;
+        x_.insert(x_.end(), p, p + 3);
+        r_.push_back(r);
+      }
+    long mine = (long)r_.size();
+    MPI_Allreduce(&mine, &globalSpheres_, 1, MPI_LONG, MPI_SUM, ctx.comm);
+    ctx.say("  bundle: %zu fibres of %d spheres (%ld spheres), %s, porosity %.4f (target %.4f), void fraction %s\n",
+            layout_.centres.size(), layout_.spheresPerFibre, globalSpheres_, arrangement_.c_str(), layout_.porosity, n_,
+            vfMethod_.c_str());
+    couple::VoidFractionParams vp;
+    vp.method = couple::parseVoidFractionMethod(vfMethod_);
+    vp.porosityFloor = floor_;
+    vf_ = std::make_unique<couple::VoidFraction>(*grid_, vp);
+    vfReport_ = vf_->compute(x_.data(), r_.data(), (int)r_.size(), *medium_);
+    if (!ctx.effects.has("drag")) return; // fixed geometry without drag: porosity only
+    interp_ = std::make_unique<couple::Interpolation>(*grid_, set_.fluid.viscosity);
+    exchange_ = std::make_unique<couple::ExchangeDeposition>(*grid_);
+    couple::FluidForceParams fp;
+    fp.density = set_.fluid.density;
+    fp.viscosity = set_.fluid.viscosity;
+    forces_ = std::make_unique<couple::FluidForces>(fp);
+    const int n = (int)r_.size();
+    up_.assign(3 * n, 0.0); // fixed fibres
+    uf_.assign(3 * n, 0.0);
+    nf_.assign(n, 1.0);
+    // Drag per sphere from the flow the sphere sees (footprint-weighted, the
+    // adjoint of the deposition, so fluid and particle momenta cancel exactly).
+    solver_->setMediumUpdate([this, n, &ctx](Vec state, fvm::Medium &m) {
+      PetscLogStagePush(ctx.effects.stage("drag"));
+      cells_->fill(solver_->assembler(), *grid_, m, state);
+      interp_->update(cells_->velocity, cells_->pressure, &m);
+      interp_->sampleFootprint(vf_->footprints(), uf_.data(), nf_.data());
+      forces_->compute(n, r_.data(), up_.data(), uf_.data(), nf_.data(), nullptr, nullptr, pf_);
+      exchange_->deposit(vf_->footprints(), pf_.coefficient.data(), up_.data(), nullptr, m);
+      PetscLogStagePop();
+    });
+  }
+
+  double d_ = 80e-6, n_ = 0.65, s_ = 1.0, length_ = 0, floor_ = 0.05;
+  double numberDensity_ = 0, fluidPorosity_ = 1;
+  std::string model_ = "particles", arrangement_ = "square", vfMethod_ = "exact";
+  int seed_ = 1;
+  dem::BundleLayout layout_;
+  long globalSpheres_ = 0;
+  std::vector<double> x_, r_, up_, uf_, nf_;
+  std::unique_ptr<couple::VoidFraction> vf_;
+  couple::VoidFractionReport vfReport_;
+  std::unique_ptr<couple::Interpolation> interp_;
+  std::unique_ptr<couple::ExchangeDeposition> exchange_;
+  std::unique_ptr<couple::FluidForces> forces_;
+  couple::ParticleForces pf_;
 };
 
 } // namespace

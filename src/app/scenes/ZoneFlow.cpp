@@ -18,6 +18,14 @@ void ZoneFlow::setup(RunContext &ctx) {
   bc.inletSuperficial = [U](double, double) { return U; };
   solver_ = std::make_unique<fvm::FlowSolver>(*grid_, set_.fluid, bc, set_.solver);
   cells_ = std::make_unique<fvm::CellFields>(*grid_);
+  buildMedium(ctx);
+  PetscLogStagePush(ctx.effects.stage("flow"));
+  solver_->prepare(*medium_);
+  PetscLogStagePop();
+}
+
+void ZoneFlow::buildMedium(RunContext &ctx) {
+  const double Lx = set_.grid.length[0];
   // Zone: cells blended by the fraction of their x-extent inside [Lx/2 - T/2, Lx/2 + T/2].
   const double a = 0.5 * (Lx - thickness_), b = 0.5 * (Lx + thickness_), h = grid_->h(0);
   double nz, bz;
@@ -48,9 +56,6 @@ void ZoneFlow::setup(RunContext &ctx) {
   } else if (!ctx.effects.has("drag") && velocityDependent()) {
     medium_->forEachCell([](double, double, double, PetscScalar *v) { v[fvm::kBeta] = 0; });
   }
-  PetscLogStagePush(ctx.effects.stage("flow"));
-  solver_->prepare(*medium_);
-  PetscLogStagePop();
 }
 
 bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
@@ -116,6 +121,7 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
       .set("superficial_velocity", set_.inletVelocity)
       .set("viscosity", set_.fluid.viscosity);
   results(summary, dp);
+  extraResults(summary);
   return true;
 }
 

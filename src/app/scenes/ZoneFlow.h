@@ -25,6 +25,11 @@ protected:
   virtual double zoneBeta(double n, double slip) const { return 0; }
   virtual void results(Json &summary, double dp) const = 0;
   void readCommon(OptionReader &opt, const mesh::GridSpec &def);
+  // Fills the medium (porosity, exchange) once the grid, solver and cell
+  // fields exist; the default prescribes the homogeneous zone.
+  virtual void buildMedium(RunContext &ctx);
+  // Extra summary keys after the solve (particle scenes add theirs).
+  virtual void extraResults(Json &summary) const {}
   FluidSetup set_;
   std::unique_ptr<mesh::Grid> grid_;
   std::unique_ptr<fvm::Medium> medium_;
