@@ -8,9 +8,11 @@ SceneEntry permeabilityScene();
 SceneEntry porousSlabScene();
 SceneEntry tensionScene();
 SceneEntry cantileverScene();
+SceneEntry bendingScene();
 
 const std::vector<SceneEntry> &sceneCatalog() {
-  static const std::vector<SceneEntry> c = {permeabilityScene(), porousSlabScene(), tensionScene(), cantileverScene()};
+  static const std::vector<SceneEntry> c = {permeabilityScene(), porousSlabScene(), tensionScene(), cantileverScene(),
+                                             bendingScene()};
   return c;
 }
 

@@ -9,7 +9,7 @@ struct FluidProperties {
   double viscosity = 1e-3;  // mu_f, Pa s
   bool convection = true;   // keep rho div(n U U); off gives the (Darcy-)Brinkman-Stokes limit
   // Convection scheme: Hybrid = central where the cell Peclet number |rho n u| h/(mu n) <= 2,
-  // upwind where it is larger (bounded, an M-matrix); Central = central everywhere;
+  // blended towards upwind (weight 1 - 2/Pe) above it (bounded, an M-matrix); Central = central everywhere;
   // CentralDeferred = central solution, upwind matrix plus deferred correction.
   enum class Convection { Hybrid, Central, CentralDeferred } scheme = Convection::Hybrid;
 };

@@ -1,6 +1,7 @@
 #include "fvm/FlowSolver.h"
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace fvm {
@@ -211,8 +212,12 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
       return rep;
     }
     if (it >= set_.picardMaxIt) {
-      rep.reason = "Picard iteration did not reach -flow_picard_rtol " + std::to_string(set_.picardRtol) +
-                   " in " + std::to_string(set_.picardMaxIt) + " iterations (residual " + std::to_string(res) + ")";
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "flow: the Picard iteration did not reach -flow_picard_rtol %g in -flow_picard_max_it %d "
+                    "iterations (residual %.3g)",
+                    set_.picardRtol, set_.picardMaxIt, res);
+      rep.reason = buf;
       return rep;
     }
     setupKsp(dt);

@@ -321,18 +321,20 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
           auto flux = [&](const Affine &lo, const Affine &hi, double mass, double w, double n, double h) {
             const double mp = std::max(mass, 0.0), mm = std::min(mass, 0.0);
             const Scheme scheme = fluid_.scheme;
-            const bool upwind = scheme == Scheme::Hybrid && std::fabs(mass) * h > 2.0 * mu * n;
-            if (scheme == Scheme::Central || (scheme == Scheme::Hybrid && !upwind)) {
-              r.add(lo, 0.5 * w * mass);
-              r.add(hi, 0.5 * w * mass);
-              return;
-            }
-            r.add(lo, w * mp);
-            r.add(hi, w * mm);
-            if (scheme == Scheme::CentralDeferred) { // central - upwind at the iterate, to the right side
+            if (scheme == Scheme::CentralDeferred) { // upwind matrix, central - upwind at the iterate to the rhs
+              r.add(lo, w * mp);
+              r.add(hi, w * mm);
               const double vl = S.value(S.it, lo), vh = S.value(S.it, hi);
               r.rhs -= w * (0.5 * mass * (vl + vh) - (mp * vl + mm * vh));
+              return;
             }
+            // Hybrid: upwind weight theta = 1 - 2/Pe above Pe = 2, so the downwind
+            // coefficient (diffusion minus convection) reaches zero and never turns
+            // positive; continuous in Pe, so the Picard iteration cannot flip-flop.
+            const double pe = std::fabs(mass) * h / (mu * n);
+            const double theta = scheme == Scheme::Hybrid && pe > 2.0 ? 1.0 - 2.0 / pe : 0.0;
+            r.add(lo, w * (theta * mp + (1 - theta) * 0.5 * mass));
+            r.add(hi, w * (theta * mm + (1 - theta) * 0.5 * mass));
           };
           // along c: faces at the cell centres f-1 and f (the outlet face itself when half)
           {

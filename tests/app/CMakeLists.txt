@@ -12,3 +12,8 @@ endforeach()
 add_test(NAME app_permeability COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/permeability.py)
 set_tests_properties(app_permeability PROPERTIES TIMEOUT 300 LABELS "app;couple;np3" PROCESSORS 2
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+foreach(np 1 2)
+  add_test(NAME app_bending_np${np} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bending.py ${np})
+  set_tests_properties(app_bending_np${np} PROPERTIES TIMEOUT 600 LABELS "app;np${np}"
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+endforeach()

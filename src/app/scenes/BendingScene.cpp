@@ -1,0 +1,451 @@
+// bending: the permeability scene's bundle with only the bottom end (z = 0) of
+// each fibre clamped, in transient coupled flow (seed Fig. 4-5). Measures the
+// tip displacement history and compares the final tip displacement with
+// cantilever theory under the drag per length measured in the run.
+//
+// Coupling step (fluid step dtF = couple_interval DEM steps):
+//   1. void fraction from the particle positions (transient: q = -dn/dt)
+//   2. cell fields -> interpolation -> forces with the current fluid state
+//   3. exchange deposition (semi-implicit beta, beta Up) into the medium
+//   4. one backward-Euler fluid step of dtF
+//   5. drag coefficient c and fluid velocity re-sampled with the new fluid state,
+//      frozen over the interval; every DEM step the particle gets
+//      c_eff (uf - v) with the particle's current velocity v and
+//      c_eff = m/dt (1 - exp(-c dt/m)) (exact relaxation over one DEM step,
+//      = c when m/c >> dt), so the drag stays stable and follows the particle
+//      even though m/c is far shorter than the coupling step.
+//   6. couple_interval DEM steps.
+// docs/bending.md explains the choices.
+#include "app/DemOptions.h"
+#include "app/FluidOptions.h"
+#include "app/Scene.h"
+#include "couple/Exchange.h"
+#include "couple/FluidForces.h"
+#include "couple/Interpolation.h"
+#include "couple/VoidFraction.h"
+#include "dem/FibreBuilder.h"
+#include "fvm/FlowDiagnostics.h"
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+namespace app {
+namespace {
+
+const double kPi = 3.14159265358979323846;
+
+class BendingScene : public Scene {
+public:
+  std::vector<std::string> defaultEffects() const override { return {"flow", "motion", "bonds", "drag"}; }
+  std::vector<int> grid() const override { return {set_.grid.cells[0], set_.grid.cells[1], set_.grid.cells[2]}; }
+
+  void readOptions(OptionReader &opt) override {
+    mesh::GridSpec def;
+    def.length = {0.015, 0.0008, 0.0032};
+    def.cells = {96, 4, 16};
+    def.sideY = mesh::SideKind::Periodic;
+    def.sideZ = mesh::SideKind::Slip;
+    set_.read(opt, def);
+    fibre_.read(opt, opt.helpOnly() ? 0.0032 : set_.grid.length[2]);
+    opt.group("Bundle");
+    n_ = opt.real("-fibre_porosity", 0.65, "", "bundle porosity, fibre volume counted as cylinders", 0.0, 1.0, true);
+    arrangement_ = opt.text("-fibre_arrangement", "square", "fibre layout in the bundle", {"square", "hexagonal", "random"});
+    seed_ = opt.integer("-fibre_seed", 1, "seed of the random arrangement", 0);
+    thickness_ = opt.real("-bundle_thickness", 0.005, "m", "bundle extent along the flow, centred in x", 0.0, 1e300, true);
+    opt.group("bending scene: coupling");
+    interval_ = opt.integer("-couple_interval", 0, "DEM steps per fluid step; 0: from -flow_cfl and the DEM step", 0);
+    endTime_ = opt.real("-end_time", 0.02, "s", "simulated time", 0.0, 1e300, true);
+    outInterval_ = opt.real("-output_interval", 0.0, "s", "simulated time between history rows; 0: every fluid step", 0.0);
+    vfMethod_ = opt.text("-couple_voidfraction", "exact", "void fraction: sphere-cell volumes", {"exact", "centre", "divided"});
+    floor_ = opt.real("-couple_porosity_floor", 0.05, "", "lowest porosity a cell may take (hits are counted)", 0.0, 1.0, true);
+    damping_ = opt.real("-damping_coefficient", 0.7, "", "local damping alpha (with effect 'damping')", 0.0, 1.0, false);
+    if (opt.helpOnly()) return;
+    if (n_ >= 1.0) throw InputError("-fibre_porosity = 1 leaves no fibres: it must be < 1");
+    if (fibre_.fibre.length > set_.grid.length[2] * (1 + 1e-12))
+      throw InputError("-fibre_length " + fmt(fibre_.fibre.length) + " m does not fit in -domain_size Lz = " +
+                       fmt(set_.grid.length[2]) + " m");
+    if (thickness_ > set_.grid.length[0])
+      throw InputError("-bundle_thickness " + fmt(thickness_) + " m does not fit in -domain_size Lx = " +
+                       fmt(set_.grid.length[0]) + " m");
+  }
+
+  void setup(RunContext &ctx) override {
+    for (const char *e : {"flow", "motion", "bonds"})
+      if (!ctx.effects.has(e))
+        throw InputError(std::string("the bending scene moves bonded fibres in a flow: effect '") + e + "' must be active");
+    fibre_.applyEffects(ctx.effects);
+    const auto &fx = ctx.effects;
+    grid_ = std::make_unique<mesh::Grid>(ctx.comm, set_.grid, 4);
+    medium_ = std::make_unique<fvm::Medium>(*grid_);
+    fvm::FlowBoundary bc;
+    const double U = set_.inletVelocity;
+    bc.inletSuperficial = [U](double, double) { return U; };
+    solver_ = std::make_unique<fvm::FlowSolver>(*grid_, set_.fluid, bc, set_.solver);
+    cells_ = std::make_unique<fvm::CellFields>(*grid_);
+
+    // Bundle layout (the permeability scene's), bottom end clamped at z = 0.
+    dem::FibreSpec f = fibre_.fibre;
+    f.ends = dem::EndCondition::BottomFixed;
+    dem::BundleSpec b;
+    b.domain = {set_.grid.length[0], set_.grid.length[1], set_.grid.length[2]};
+    b.porosity = n_;
+    b.thickness = thickness_;
+    b.arrangement = arrangement_ == "square" ? dem::Arrangement::Square
+                    : arrangement_ == "hexagonal" ? dem::Arrangement::Hexagonal
+                                                  : dem::Arrangement::Random;
+    b.seed = (uint64_t)seed_;
+    b.periodicY = grid_->periodic(1);
+    b.zBase = 0;
+    try {
+      layout_ = dem::layoutBundle(f, b);
+    } catch (const std::invalid_argument &e) {
+      throw InputError(std::string("-fibre_porosity/-fibre_arrangement: ") + e.what());
+    }
+    nsf_ = layout_.spheresPerFibre;
+    clamped_ = std::max(1, f.clampedSpheres);
+    if (nsf_ < clamped_ + 2) throw InputError("-fibre_length too short: a fibre needs at least 3 spheres");
+    fibreSpec_ = f;
+
+    dem::DemConfig cfg;
+    cfg.motion = true;
+    cfg.bonds = true;
+    cfg.breakage = fx.has("breakage");
+    cfg.contacts = fx.has("contacts");
+    cfg.gravity = fx.has("gravity");
+    cfg.damping = fx.has("damping");
+    cfg.dampingCoefficient = damping_;
+    cfg.bond = fibre_.bond;
+    cfg.dtSafety = fibre_.dtSafety;
+    dem_ = std::make_unique<dem::DemSystem>(grid_->decomposition(), cfg);
+    nGlobal_ = dem::addBundle(*dem_, f, layout_, 0.0);
+    try {
+      dem_->setup(fibre_.dt);
+    } catch (const std::invalid_argument &e) {
+      throw InputError(e.what());
+    }
+    dtDem_ = dem_->timeStep();
+
+    couple::VoidFractionParams vp;
+    try {
+      vp.method = couple::parseVoidFractionMethod(vfMethod_);
+    } catch (const std::invalid_argument &e) {
+      throw InputError(std::string("-couple_voidfraction: ") + e.what());
+    }
+    vp.porosityFloor = floor_;
+    vf_ = std::make_unique<couple::VoidFraction>(*grid_, vp);
+    try {
+      vfReport_ = vf_->compute(dem_->particles(), *medium_);
+    } catch (const std::invalid_argument &e) {
+      throw InputError(e.what());
+    }
+    interp_ = std::make_unique<couple::Interpolation>(*grid_, set_.fluid.viscosity);
+    exchange_ = std::make_unique<couple::ExchangeDeposition>(*grid_);
+    couple::FluidForceParams fp;
+    fp.drag = fx.has("drag");
+    fp.pressureGradient = fx.has("pressure_gradient_force");
+    fp.buoyancy = fx.has("buoyancy");
+    fp.viscous = fx.has("viscous_force");
+    fp.density = set_.fluid.density;
+    fp.viscosity = set_.fluid.viscosity;
+    fp.gravity[0] = fp.gravity[1] = 0;
+    fp.gravity[2] = -9.81;
+    forces_ = std::make_unique<couple::FluidForces>(fp);
+
+    // Fluid step: the CFL bound with the interstitial velocity the densest cell
+    // would see (U / n_min), in whole DEM steps.
+    double hmin = std::min({grid_->h(0), grid_->h(1), grid_->h(2)});
+    const double nmin = std::max(floor_, vfReport_.minPorosity);
+    const double uEst = std::max(set_.inletVelocity, 1e-12) / nmin;
+    const double dtCfl = set_.solver.cfl * hmin / uEst;
+    if (interval_ == 0) interval_ = (int)std::max(1.0, std::floor(dtCfl / dtDem_ * (1 + 1e-12)));
+    dtFluid_ = interval_ * dtDem_;
+    fluidSteps_ = std::max(1L, (long)std::ceil(endTime_ / dtFluid_ - 1e-9));
+    ctx.say("  bundle: %zu fibres of %d spheres (%ld spheres), %s, porosity %.4f (target %.4f), bottom clamped, void "
+            "fraction %s (min cell porosity %.4f)\n",
+            layout_.centres.size(), nsf_, nGlobal_, arrangement_.c_str(), layout_.porosity, n_, vfMethod_.c_str(),
+            vfReport_.minPorosity);
+    ctx.say("  DEM time step %.4g s (critical %.4g s); fluid step %.4g s = %d DEM steps (CFL bound %.4g s at "
+            "u = U/n_min = %.4g m/s, -flow_cfl %g)\n",
+            dtDem_, dem_->criticalTimeStep(), dtFluid_, interval_, dtCfl, uEst, set_.solver.cfl);
+    ctx.say("  transient to %.4g s: %ld fluid steps, %ld DEM steps\n", endTime_, fluidSteps_, fluidSteps_ * interval_);
+    if (dtFluid_ > 1.5 * dtCfl)
+      ctx.say("  note: -couple_interval %d gives a fluid step %.3g times the CFL bound\n", interval_, dtFluid_ / dtCfl);
+
+    // Per-particle tables (by gid) of the frozen coupling: c, uf (3), other forces (3).
+    tab_.assign(7 * (size_t)nGlobal_, 0.0);
+    dem_->addForceHook([this](dem::DemSystem &s) {
+      dem::Particles &P = s.particles();
+      const double dt = s.timeStep();
+      for (int i = 0; i < P.nlocal; ++i) {
+        const double *t = &tab_[7 * (size_t)P.gid[i]];
+        const double m = P.m[i];
+        const double ce = t[0] > 0 ? m / dt * (1 - std::exp(-t[0] * dt / m)) : 0.0;
+        for (int c = 0; c < 3; ++c) P.fext[i][c] = ce * (t[1 + c] - P.v[i][c]) + t[4 + c];
+      }
+    });
+    PetscLogStagePush(ctx.effects.stage("flow"));
+    solver_->prepare(*medium_);
+    PetscLogStagePop();
+  }
+
+  bool run(RunContext &ctx, Json &s, std::string &failure) override {
+    History hist(ctx.comm, ctx.out.file("history.csv"), {"time_s", "tip_displacement_m", "mean_tip_displacement_m"});
+    const double t0 = MPI_Wtime();
+    double tLast = t0, tOut = 0;
+    double tipMax = 0, tipMean = 0;
+    tipDisplacement(ctx.comm, tipMax, tipMean);
+    hist.row({0.0, tipMax, tipMean});
+    long linear = 0;
+    int maxPicard = 0;
+    double time = 0, maxCfl = 0;
+    for (long st = 1; st <= fluidSteps_; ++st) {
+      // 1-3: void fraction, forces with the current fluid, exchange into the medium.
+      PetscLogStagePush(ctx.effects.stage("drag"));
+      vfReport_ = vf_->compute(dem_->particles(), *medium_, couple::PorosityUpdate::Transient, dtFluid_);
+      sampleForces();
+      exchange_->deposit(vf_->footprints(), pf_.coefficient.data(), up_.data(), pf_.fluidExplicit.data(), *medium_);
+      PetscLogStagePop();
+      // 4: one fluid step.
+      PetscLogStagePush(ctx.effects.stage("flow"));
+      auto rep = solver_->step(*medium_, dtFluid_);
+      PetscLogStagePop();
+      if (!rep.converged) {
+        failure = "fluid step " + std::to_string(st) + " did not converge: " + rep.reason;
+        return false;
+      }
+      linear += rep.linearIterations;
+      maxPicard = std::max(maxPicard, rep.picardIterations);
+      maxCfl = std::max(maxCfl, solver_->convectiveRate() * dtFluid_);
+      // 5: forces with the new fluid velocity, frozen over the DEM sub-steps.
+      PetscLogStagePush(ctx.effects.stage("drag"));
+      sampleForces();
+      publishTable(ctx.comm);
+      PetscLogStagePop();
+      // 6: DEM.
+      PetscLogStagePush(ctx.effects.stage("motion"));
+      dem_->run(interval_);
+      PetscLogStagePop();
+      time = st * dtFluid_;
+      tipDisplacement(ctx.comm, tipMax, tipMean);
+      if (!std::isfinite(tipMax) || !std::isfinite(tipMean) || tipMax > fibreSpec_.length) {
+        failure = "diverged at t = " + fmt(time) + " s (DEM step " + std::to_string(dem_->stepCount()) +
+                  "): tip displacement " + fmt(tipMax) + " m " +
+                  (std::isfinite(tipMax) ? "exceeds the fibre length" : "is not a number") +
+                  "; reduce -dem_dt (or -dem_dt_safety) or -couple_interval";
+        return false;
+      }
+      if (time >= tOut + outInterval_ * (1 - 1e-9) || st == fluidSteps_) {
+        hist.row({time, tipMax, tipMean});
+        tOut = time;
+      }
+      const double now = MPI_Wtime();
+      if (now - tLast >= 2.0 || st == fluidSteps_) {
+        tLast = now;
+        const double el = now - t0, left = el * (fluidSteps_ - st) / st;
+        ctx.say("  step %ld/%ld (DEM %ld)  t %.4g s  tip %.4g m (mean %.4g m)  elapsed %.1f s  left ~%.1f s\n", st,
+                fluidSteps_, dem_->stepCount(), time, tipMax, tipMean, el, left);
+      }
+    }
+
+    // Beam theory with the drag per length measured at the end: per fibre, the
+    // fluid force on its free spheres over the length from the clamp.
+    const int nf = (int)layout_.centres.size();
+    const double Lb = layout_.spacing, d = fibreSpec_.diameter;
+    const double L = (nsf_ - clamped_) * Lb;
+    const double E = fibre_.bond.normalStiffness * Lb, I = kPi * std::pow(d, 4) / 64;
+    std::vector<double> loc(3 * (size_t)nf, 0.0), glob(3 * (size_t)nf, 0.0); // q_x L, discrete theory, tip x
+    const dem::Particles &P = dem_->particles();
+    const double dt = dem_->timeStep();
+    for (int i = 0; i < P.nlocal; ++i) {
+      const int fib = (int)(P.gid[i] / nsf_), k = (int)(P.gid[i] % nsf_);
+      if (k < clamped_) continue;
+      const double *t = &tab_[7 * (size_t)P.gid[i]];
+      const double ce = t[0] > 0 ? P.m[i] / dt * (1 - std::exp(-t[0] * dt / P.m[i])) : 0.0;
+      const double Fx = ce * (t[1] - P.v[i][0]) + t[4];
+      const double a = (k - clamped_ + 1) * Lb; // distance from the clamp
+      loc[3 * fib] += Fx;
+      loc[3 * fib + 1] += Fx * a * a * (3 * L - a) / (6 * E * I);
+      if (k == nsf_ - 1) loc[3 * fib + 2] = P.x[i][0] - layout_.centres[fib][0];
+    }
+    MPI_Allreduce(loc.data(), glob.data(), 3 * nf, MPI_DOUBLE, MPI_SUM, ctx.comm);
+    double qMean = 0, tipX = 0, disc = 0, worst = 0;
+    for (int fi = 0; fi < nf; ++fi) {
+      const double q = glob[3 * fi] / L;
+      qMean += q / nf;
+      tipX += glob[3 * fi + 2] / nf;
+      disc += glob[3 * fi + 1] / nf;
+      const double th = q * std::pow(L, 4) / (8 * E * I);
+      if (th != 0) worst = std::max(worst, std::fabs(glob[3 * fi + 2] / th - 1));
+    }
+    const double theory = qMean * std::pow(L, 4) / (8 * E * I);
+    ctx.say("  final tip displacement %.5g m (max), %.5g m (mean along x); drag per length %.5g N/m -> q L^4/(8 E I) = "
+            "%.5g m (%+.2f %%), discrete-load beam %.5g m\n",
+            tipMax, tipX, qMean, theory, theory != 0 ? 100 * (tipX / theory - 1) : 0.0, disc);
+
+    cells_->fill(solver_->assembler(), *grid_, *medium_, solver_->state());
+    const double Ld[3] = {set_.grid.length[0], set_.grid.length[1], set_.grid.length[2]};
+    const int N[3] = {set_.grid.cells[0], set_.grid.cells[1], set_.grid.cells[2]};
+    writeFields(ctx.comm, ctx.out.path(), "fields",
+                {{"velocity", cells_->dm3, cells_->velocity},
+                 {"pressure", cells_->dm1, cells_->pressure},
+                 {"porosity", cells_->dm1, cells_->porosity}},
+                Ld, N);
+    s.set("tip_displacement_m", tipMax)
+        .set("mean_tip_displacement_m", tipMean)
+        .set("mean_tip_displacement_x_m", tipX)
+        .set("steps", (int)dem_->stepCount())
+        .set("fluid_steps", (int)fluidSteps_)
+        .set("simulated_time_s", time)
+        .set("dem_dt_s", dtDem_)
+        .set("critical_dt_s", dem_->criticalTimeStep())
+        .set("fluid_dt_s", dtFluid_)
+        .set("couple_interval", interval_)
+        .set("max_cfl", maxCfl)
+        .set("linear_iterations", (int)linear)
+        .set("max_picard_iterations", maxPicard)
+        .set("superficial_velocity", set_.inletVelocity)
+        .set("viscosity", set_.fluid.viscosity)
+        .set("fibre_diameter", d)
+        .set("fibre_length", fibreSpec_.length)
+        .set("beam_length_m", L)
+        .set("youngs_modulus_Pa", E)
+        .set("second_moment_m4", I)
+        .set("drag_per_length_N_per_m", qMean)
+        .set("beam_theory_tip_displacement_m", theory)
+        .set("beam_theory_relative_error", theory != 0 ? tipX / theory - 1 : 0.0)
+        .set("beam_theory_worst_fibre_relative_error", worst)
+        .set("beam_theory_discrete_tip_displacement_m", disc)
+        .set("fibres", nf)
+        .set("spheres", (int)nGlobal_)
+        .set("porosity", n_)
+        .set("achieved_porosity", layout_.porosity)
+        .set("bundle_thickness", thickness_)
+        .set("fibre_arrangement", arrangement_)
+        .set("voidfraction_method", vfMethod_)
+        .set("porosity_floor_hits", (int)vfReport_.floorHits)
+        .set("min_cell_porosity", vfReport_.minPorosity);
+    return true;
+  }
+
+private:
+  // Forces on the owned particles from the current fluid state (into pf_, up_).
+  void sampleForces() {
+    const dem::Particles &P = dem_->particles();
+    const int n = P.nlocal;
+    cells_->fill(solver_->assembler(), *grid_, *medium_, solver_->state());
+    interp_->update(cells_->velocity, cells_->pressure, medium_.get());
+    r_.resize(n);
+    up_.resize(3 * (size_t)n);
+    x_.resize(3 * (size_t)n);
+    uf_.resize(3 * (size_t)n);
+    nf_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      r_[i] = P.r[i];
+      for (int c = 0; c < 3; ++c) {
+        up_[3 * i + c] = P.v[i][c];
+        x_[3 * i + c] = P.x[i][c];
+      }
+    }
+    interp_->sampleFootprint(vf_->footprints(), uf_.data(), nf_.data());
+    const auto &fp = forces_->params();
+    const double *gp = nullptr, *dtau = nullptr;
+    if (fp.pressureGradient || fp.viscous) {
+      samples_.resize(n);
+      interp_->sample(x_.data(), n, samples_.data());
+      gradP_.resize(3 * (size_t)n);
+      divTau_.resize(3 * (size_t)n);
+      for (int i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+          gradP_[3 * i + c] = samples_[i].gradP[c];
+          divTau_[3 * i + c] = samples_[i].divTau[c];
+        }
+      gp = gradP_.data();
+      dtau = divTau_.data();
+    }
+    forces_->compute(n, r_.data(), up_.data(), uf_.data(), nf_.data(), gp, dtau, pf_);
+    if (pf_.fluidExplicit.size() < 3 * (size_t)n) pf_.fluidExplicit.assign(3 * (size_t)n, 0.0);
+  }
+  // Every rank gets (c, uf, other forces) of every particle by gid, so the DEM
+  // sub-steps find them whichever rank a particle migrates to.
+  void publishTable(MPI_Comm comm) {
+    const dem::Particles &P = dem_->particles();
+    const int n = P.nlocal;
+    std::vector<double> mine(8 * (size_t)n);
+    for (int i = 0; i < n; ++i) {
+      double *o = &mine[8 * (size_t)i];
+      o[0] = (double)P.gid[i];
+      o[1] = pf_.drag.empty() || !forces_->params().drag ? 0.0 : pf_.c[i];
+      for (int c = 0; c < 3; ++c) {
+        o[2 + c] = uf_[3 * i + c];
+        o[5 + c] = pf_.total[3 * i + c] - (forces_->params().drag ? pf_.drag[3 * i + c] : 0.0);
+      }
+    }
+    int size;
+    MPI_Comm_size(comm, &size);
+    int cnt = 8 * n;
+    std::vector<int> counts(size), displs(size + 1, 0);
+    MPI_Allgather(&cnt, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+    for (int r = 0; r < size; ++r) displs[r + 1] = displs[r] + counts[r];
+    std::vector<double> all(displs[size]);
+    MPI_Allgatherv(mine.data(), cnt, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
+    for (size_t p = 0; p + 8 <= all.size(); p += 8) {
+      const size_t g = (size_t)all[p];
+      std::copy(&all[p + 1], &all[p + 8], &tab_[7 * g]);
+    }
+  }
+  // Largest and mean horizontal displacement of the top spheres (collective).
+  void tipDisplacement(MPI_Comm comm, double &mx, double &mean) const {
+    const dem::Particles &P = dem_->particles();
+    const double Ly = set_.grid.length[1];
+    const bool perY = grid_->periodic(1);
+    double l[2] = {0, 0}, g[2];
+    for (int i = 0; i < P.nlocal; ++i) {
+      if (P.gid[i] % nsf_ != nsf_ - 1) continue;
+      const auto &c = layout_.centres[P.gid[i] / nsf_];
+      const double dx = P.x[i][0] - c[0];
+      double dy = P.x[i][1] - c[1];
+      if (perY) dy -= Ly * std::round(dy / Ly);
+      const double h = std::sqrt(dx * dx + dy * dy);
+      l[0] = std::isfinite(h) ? std::max(l[0], h) : NAN;
+      l[1] += h;
+    }
+    // NaN-safe maximum: a NaN anywhere is reported as NaN.
+    const int bad = std::isnan(l[0]) ? 1 : 0;
+    int anyBad = 0;
+    MPI_Allreduce(&bad, &anyBad, 1, MPI_INT, MPI_MAX, comm);
+    MPI_Allreduce(&l[0], &g[0], 1, MPI_DOUBLE, MPI_MAX, comm);
+    MPI_Allreduce(&l[1], &g[1], 1, MPI_DOUBLE, MPI_SUM, comm);
+    mx = anyBad ? NAN : g[0];
+    mean = g[1] / (double)layout_.centres.size();
+  }
+
+  FluidSetup set_;
+  FibreSetup fibre_;
+  dem::FibreSpec fibreSpec_;
+  double n_ = 0.65, thickness_ = 0.005, endTime_ = 0.02, outInterval_ = 0, floor_ = 0.05, damping_ = 0.7;
+  std::string arrangement_ = "square", vfMethod_ = "exact";
+  int seed_ = 1, interval_ = 0, nsf_ = 0, clamped_ = 1;
+  long nGlobal_ = 0, fluidSteps_ = 0;
+  double dtDem_ = 0, dtFluid_ = 0;
+  dem::BundleLayout layout_;
+  std::unique_ptr<mesh::Grid> grid_;
+  std::unique_ptr<fvm::Medium> medium_;
+  std::unique_ptr<fvm::FlowSolver> solver_;
+  std::unique_ptr<fvm::CellFields> cells_;
+  std::unique_ptr<dem::DemSystem> dem_;
+  std::unique_ptr<couple::VoidFraction> vf_;
+  couple::VoidFractionReport vfReport_;
+  std::unique_ptr<couple::Interpolation> interp_;
+  std::unique_ptr<couple::ExchangeDeposition> exchange_;
+  std::unique_ptr<couple::FluidForces> forces_;
+  couple::ParticleForces pf_;
+  std::vector<double> r_, up_, x_, uf_, nf_, gradP_, divTau_, tab_;
+  std::vector<couple::FluidSample> samples_;
+};
+
+} // namespace
+SceneEntry bendingScene() {
+  return {"bending", "fibre bundle, bottom ends clamped, transient coupled flow: tip displacement (seed Fig. 4-5)",
+          [] { return std::unique_ptr<Scene>(new BendingScene); }};
+}
+} // namespace app

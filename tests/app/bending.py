@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""Application test of the bending scene through the executable (seed Fig. 4-5):
+the summary carries the contract keys, the final tip displacement agrees with
+cantilever theory q L^4/(8 E I) under the drag per length measured in the run
+(within 10 %), and a run on 1 and on 2 ranks agree to 1e-8 relative.
+The case is input/bending.opts with stiffer bonds (10 x k_bn: the fibres settle
+10 x faster) and a faster inlet, so it is near steady within a few ms.
+Usage: bending.py NRANKS (the rank count of this ctest entry; the comparison run
+uses the other of 1 and 2)."""
+import json, os, subprocess, sys, tempfile
+
+exe, src = os.environ["FIBREPERM_EXE"], os.environ["FIBREPERM_SOURCE_DIR"]
+np = sys.argv[1] if len(sys.argv) > 1 else "1"
+other = "2" if np == "1" else "1"
+passed = failed = 0
+
+def check(ok, what):
+    global passed, failed
+    print(("PASS " if ok else "FAIL ") + what)
+    passed, failed = passed + ok, failed + (not ok)
+
+CASE = ["-bond_normal_stiffness", "1.85e12", "-inlet_velocity", "0.05", "-end_time", "0.004",
+        "-couple_interval", "10000", "-output_interval", "0.0005",
+        "-flow_linear_rtol", "1e-12", "-flow_picard_rtol", "1e-12"]
+
+def run(ranks, *extra):
+    out = tempfile.mkdtemp()
+    p = subprocess.run(["mpirun", "--oversubscribe", "-n", ranks, exe, "-options_file",
+                        os.path.join(src, "input", "bending.opts"), "-output_dir", out, *extra],
+                       capture_output=True, text=True)
+    print(p.stdout)
+    if p.returncode != 0:
+        print(p.stderr)
+        return None, out, p
+    return json.load(open(os.path.join(out, "summary.json"))), out, p
+
+s, out, _ = run(np, *CASE)
+check(s is not None, f"bending scene ran on {np} rank(s)")
+if s:
+    for k in ("scene", "effects", "ranks", "grid", "wall_time_s", "converged", "tip_displacement_m", "steps",
+              "simulated_time_s", "fluid_steps", "dem_dt_s", "fluid_dt_s", "couple_interval",
+              "drag_per_length_N_per_m", "beam_theory_tip_displacement_m"):
+        check(k in s, f"bending summary has '{k}'")
+    check(s["scene"] == "bending" and s["converged"] is True and "damping" not in s["effects"],
+          f"scene bending, converged, effects {s['effects']} (no damping by default)")
+    check(s["steps"] == s["fluid_steps"] * s["couple_interval"] and abs(s["fluid_dt_s"] / (s["couple_interval"] * s["dem_dt_s"]) - 1) < 1e-12,
+          f"{s['steps']} DEM steps = {s['fluid_steps']} fluid steps x {s['couple_interval']}")
+    check(s["simulated_time_s"] >= 0.004 * (1 - 1e-9), f"simulated {s['simulated_time_s']:.4g} s >= end time 0.004 s")
+    tip, th = s["mean_tip_displacement_x_m"], s["beam_theory_tip_displacement_m"]
+    err = tip / th - 1
+    check(s["tip_displacement_m"] > 1e-2 * s["fibre_diameter"], f"measurable deflection: tip {s['tip_displacement_m']:.4g} m")
+    check(abs(err) < 0.10, f"mean tip {tip:.5g} m vs q L^4/(8EI) {th:.5g} m with measured q = "
+          f"{s['drag_per_length_N_per_m']:.4g} N/m ({err:+.2%}, 10 %)")
+    rows = open(os.path.join(out, "history.csv")).read().strip().split("\n")
+    check(rows[0] == "time_s,tip_displacement_m,mean_tip_displacement_m" and len(rows) >= 9,
+          f"history.csv has the tip history ({len(rows) - 1} rows)")
+    last = [float(v) for v in rows[-1].split(",")]
+    check(abs(last[1] / s["tip_displacement_m"] - 1) < 1e-8, "last history row is the final tip displacement")
+    # Near steady: the tip moved less than 3 % over the last 1 ms.
+    prev = [float(v) for v in rows[-3].split(",")]
+    check(abs(last[2] / prev[2] - 1) < 0.03, f"near steady: mean tip {prev[2]:.5g} -> {last[2]:.5g} m over the last rows")
+
+    s2, _, _ = run(other, *CASE)
+    check(s2 is not None, f"bending scene ran on {other} rank(s)")
+    if s2:
+        for k in ("tip_displacement_m", "mean_tip_displacement_m", "drag_per_length_N_per_m"):
+            rel = abs(s2[k] / s[k] - 1)
+            check(rel < 1e-8, f"{k} on {np} and {other} ranks: {s[k]:.12g} vs {s2[k]:.12g} (rel {rel:.1e}, 1e-8)")
+        check(s2["steps"] == s["steps"], "same DEM step count on both rank counts")
+
+# Divergence is a clear error: a DEM step above the critical one is refused,
+# and a blown-up run exits non-zero without a summary.
+s, out, p = run(np, "-end_time", "1e-4", "-dem_dt", "1e-6")
+check(s is None and p.returncode != 0 and "dem_dt" in p.stderr and not os.path.exists(os.path.join(out, "summary.json")),
+      "-dem_dt above critical: non-zero exit naming -dem_dt, no summary")
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
