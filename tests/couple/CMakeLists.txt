@@ -1,6 +1,7 @@
-foreach(t voidfraction exchange)
+foreach(t voidfraction exchange uniform_bed)
   add_executable(test_couple_${t} test_${t}.cpp)
   target_link_libraries(test_couple_${t} PRIVATE fibreperm_couple)
 endforeach()
 fibreperm_add_mpi_test(NAME couple_voidfraction COMMAND test_couple_voidfraction RANKS 1 2 3 LABELS couple TIMEOUT 60)
 fibreperm_add_mpi_test(NAME couple_exchange COMMAND test_couple_exchange RANKS 1 2 3 LABELS couple TIMEOUT 60)
+fibreperm_add_mpi_test(NAME couple_uniform_bed COMMAND test_couple_uniform_bed RANKS 1 2 3 LABELS couple TIMEOUT 120)
