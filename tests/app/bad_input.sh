@@ -36,6 +36,10 @@ expect_refused "needs effect 'bonds'" -effects breakage
 expect_refused "unknown effect" -effects dragg
 expect_refused "-boundary_y" -boundary_y sticky
 expect_refused "-pressure_ksp_rtoll" -pressure_ksp_rtoll 1e-3
+expect_refused "-da_grid_y" -da_grid_y 40
+expect_refused "-fibre_length" -fibre_length 0.01
+expect_refused "-couple_voidfraction" -couple_voidfraction exactly
+expect_refused "-fibre_arrangement" -fibre_arrangement triangular
 # DEM scene: a step above the critical one, and an option of another scene
 expect_refused_in() { # expect_refused_in <opts file> "<text>" args...
   local file=$1 want=$2; shift 2
