@@ -30,6 +30,8 @@ public:
   // Runs; returns whether it converged. Fills scene-specific summary keys.
   virtual bool run(RunContext &ctx, Json &summary, std::string &failure) = 0;
   virtual std::vector<int> grid() const = 0;
+  // How the fluid is solved, for the start-up line.
+  virtual std::string fluidMode() const { return "steady solve (no time stepping)"; }
 };
 
 using SceneFactory = std::function<std::unique_ptr<Scene>()>;

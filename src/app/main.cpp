@@ -73,7 +73,8 @@ int main(int argc, char **argv) {
       ctx.say("fibreperm: scene %s on %d rank%s, effects: %s\n", sceneName.c_str(), size, size > 1 ? "s" : "",
               eff.c_str());
       auto g = scene->grid();
-      if (!g.empty()) ctx.say("  fluid grid %d x %d x %d cells, steady solve (no time stepping)\n", g[0], g[1], g[2]);
+      if (!g.empty())
+        ctx.say("  fluid grid %d x %d x %d cells, %s\n", g[0], g[1], g[2], scene->fluidMode().c_str());
       scene->setup(ctx);
       rejectUnusedOptions();
       Json summary;

@@ -38,6 +38,7 @@ class BendingScene : public Scene {
 public:
   std::vector<std::string> defaultEffects() const override { return {"flow", "motion", "bonds", "drag"}; }
   std::vector<int> grid() const override { return {set_.grid.cells[0], set_.grid.cells[1], set_.grid.cells[2]}; }
+  std::string fluidMode() const override { return "transient coupled solve (implicit fluid steps, DEM sub-steps)"; }
 
   void readOptions(OptionReader &opt) override {
     mesh::GridSpec def;
