@@ -45,6 +45,7 @@ void Particles::resizeLocal(int n) {
   nlocal = n;
   x.resize(n); v.resize(n); w.resize(n); q.resize(n);
   f.resize(n); t.resize(n); fext.resize(n); vpres.resize(n); x0.resize(n);
+  couplingCoef.resize(n); couplingVel.resize(n); couplingForce.resize(n);
   r.resize(n); m.resize(n); inertia.resize(n); invm.resize(n); invI.resize(n);
   gid.resize(n); fibre.resize(n); flags.resize(n);
   wallShear.resize((size_t)n * nwall * 3);
@@ -67,6 +68,7 @@ void Particles::moveLocal(int d, int s) {
   if (d == s) return;
   x[d] = x[s]; v[d] = v[s]; w[d] = w[s]; q[d] = q[s];
   f[d] = f[s]; t[d] = t[s]; fext[d] = fext[s]; vpres[d] = vpres[s]; x0[d] = x0[s];
+  couplingCoef[d] = couplingCoef[s]; couplingVel[d] = couplingVel[s]; couplingForce[d] = couplingForce[s];
   r[d] = r[s]; m[d] = m[s]; inertia[d] = inertia[s]; invm[d] = invm[s]; invI[d] = invI[s];
   gid[d] = gid[s]; fibre[d] = fibre[s]; flags[d] = flags[s];
   for (int k = 0; k < 3 * nwall; ++k) wallShear[(size_t)d * 3 * nwall + k] = wallShear[(size_t)s * 3 * nwall + k];
@@ -80,6 +82,7 @@ void Particles::permuteLocal(const std::vector<int> &order) {
     const int s = order[k];
     tmp.x[k] = x[s]; tmp.v[k] = v[s]; tmp.w[k] = w[s]; tmp.q[k] = q[s];
     tmp.f[k] = f[s]; tmp.t[k] = t[s]; tmp.fext[k] = fext[s]; tmp.vpres[k] = vpres[s]; tmp.x0[k] = x0[s];
+    tmp.couplingCoef[k] = couplingCoef[s]; tmp.couplingVel[k] = couplingVel[s]; tmp.couplingForce[k] = couplingForce[s];
     tmp.r[k] = r[s]; tmp.m[k] = m[s]; tmp.inertia[k] = inertia[s]; tmp.invm[k] = invm[s]; tmp.invI[k] = invI[s];
     tmp.gid[k] = gid[s]; tmp.fibre[k] = fibre[s]; tmp.flags[k] = flags[s];
     for (int c = 0; c < 3 * nwall; ++c) tmp.wallShear[(size_t)k * 3 * nwall + c] = wallShear[(size_t)s * 3 * nwall + c];
@@ -88,7 +91,7 @@ void Particles::permuteLocal(const std::vector<int> &order) {
 }
 
 size_t Particles::packedSize(int nwall) {
-  return sizeof(V3) * 7 + sizeof(Quat) + 3 * sizeof(double) + sizeof(int64_t) + sizeof(int32_t) + sizeof(uint8_t) +
+  return sizeof(V3) * 9 + sizeof(Quat) + 4 * sizeof(double) + sizeof(int64_t) + sizeof(int32_t) + sizeof(uint8_t) +
          sizeof(double) * 3 * nwall;
 }
 
@@ -96,6 +99,7 @@ void Particles::pack(int i, std::vector<char> &b) const {
   put(b, x[i]); put(b, v[i]); put(b, w[i]); put(b, q[i]);
   put(b, f[i]); put(b, t[i]); put(b, fext[i]); put(b, vpres[i]);
   put(b, x0[i]);
+  put(b, couplingCoef[i]); put(b, couplingVel[i]); put(b, couplingForce[i]);
   put(b, r[i]); put(b, m[i]); put(b, inertia[i]);
   put(b, gid[i]); put(b, fibre[i]); put(b, flags[i]);
   for (int k = 0; k < 3 * nwall; ++k) put(b, wallShear[(size_t)i * 3 * nwall + k]);
@@ -107,6 +111,7 @@ int Particles::unpackLocal(const char *&p) {
   x[i] = get<V3>(p); v[i] = get<V3>(p); w[i] = get<V3>(p); q[i] = get<Quat>(p);
   f[i] = get<V3>(p); t[i] = get<V3>(p); fext[i] = get<V3>(p); vpres[i] = get<V3>(p);
   x0[i] = get<V3>(p);
+  couplingCoef[i] = get<double>(p); couplingVel[i] = get<V3>(p); couplingForce[i] = get<V3>(p);
   r[i] = get<double>(p); m[i] = get<double>(p); inertia[i] = get<double>(p);
   invm[i] = 1.0 / m[i];
   invI[i] = 1.0 / inertia[i];

@@ -40,6 +40,11 @@ public:
   std::vector<V3> f, t;   // total force / torque of the current step (local)
   std::vector<V3> fext;   // caller's external force (fluid drag, loads), persists and migrates
   std::vector<V3> vpres;  // prescribed velocity
+  // Coupling payload owned by the caller, carried with the particle when it
+  // migrates (so no rank needs another rank's particles): a semi-implicit
+  // coefficient c (kg/s), the velocity it relaxes towards, an explicit force.
+  std::vector<double> couplingCoef;
+  std::vector<V3> couplingVel, couplingForce;
   std::vector<V3> x0;     // position at the last list rebuild (local)
   std::vector<double> r, m, inertia;
   std::vector<double> invm, invI; // local only: 1/m, 1/I for the integrator

@@ -172,17 +172,12 @@ public:
     if (dtFluid_ > 1.5 * dtCfl)
       ctx.say("  note: -couple_interval %d gives a fluid step %.3g times the CFL bound\n", interval_, dtFluid_ / dtCfl);
 
-    // Per-particle tables (by gid) of the frozen coupling: c, uf (3), other forces (3).
-    tab_.assign(7 * (size_t)nGlobal_, 0.0);
-    dem_->addForceHook([this](dem::DemSystem &s) {
+    // The frozen coupling of each particle (c, uf, other forces) travels with it
+    // (dem::Particles coupling payload), so the hook needs no other rank's data.
+    dem_->addForceHook([](dem::DemSystem &s) {
       dem::Particles &P = s.particles();
       const double dt = s.timeStep();
-      for (int i = 0; i < P.nlocal; ++i) {
-        const double *t = &tab_[7 * (size_t)P.gid[i]];
-        const double m = P.m[i];
-        const double ce = t[0] > 0 ? m / dt * (1 - std::exp(-t[0] * dt / m)) : 0.0;
-        for (int c = 0; c < 3; ++c) P.fext[i][c] = ce * (t[1 + c] - P.v[i][c]) + t[4 + c];
-      }
+      for (int i = 0; i < P.nlocal; ++i) P.fext[i] = couplingForce(P, i, dt);
     });
     PetscLogStagePush(ctx.effects.stage("flow"));
     solver_->prepare(*medium_);
@@ -220,7 +215,7 @@ public:
       // 5: forces with the new fluid velocity, frozen over the DEM sub-steps.
       PetscLogStagePush(ctx.effects.stage("drag"));
       sampleForces();
-      publishTable(ctx.comm);
+      storeCoupling();
       PetscLogStagePop();
       // 6: DEM.
       PetscLogStagePush(ctx.effects.stage("motion"));
@@ -260,9 +255,7 @@ public:
     for (int i = 0; i < P.nlocal; ++i) {
       const int fib = (int)(P.gid[i] / nsf_), k = (int)(P.gid[i] % nsf_);
       if (k < clamped_) continue;
-      const double *t = &tab_[7 * (size_t)P.gid[i]];
-      const double ce = t[0] > 0 ? P.m[i] / dt * (1 - std::exp(-t[0] * dt / P.m[i])) : 0.0;
-      const double Fx = ce * (t[1] - P.v[i][0]) + t[4];
+      const double Fx = couplingForce(P, i, dt)[0];
       const double a = (k - clamped_ + 1) * Lb; // distance from the clamp
       loc[3 * fib] += Fx;
       loc[3 * fib + 1] += Fx * a * a * (3 * L - a) / (6 * E * I);
@@ -368,32 +361,28 @@ private:
   }
   // Every rank gets (c, uf, other forces) of every particle by gid, so the DEM
   // sub-steps find them whichever rank a particle migrates to.
-  void publishTable(MPI_Comm comm) {
-    const dem::Particles &P = dem_->particles();
-    const int n = P.nlocal;
-    std::vector<double> mine(8 * (size_t)n);
-    for (int i = 0; i < n; ++i) {
-      double *o = &mine[8 * (size_t)i];
-      o[0] = (double)P.gid[i];
-      o[1] = pf_.drag.empty() || !forces_->params().drag ? 0.0 : pf_.c[i];
+  // Stores each owned particle's frozen coupling in its migrating payload.
+  void storeCoupling() {
+    dem::Particles &P = dem_->particles();
+    const bool drag = forces_->params().drag && !pf_.drag.empty();
+    for (int i = 0; i < P.nlocal; ++i) {
+      P.couplingCoef[i] = drag ? pf_.c[i] : 0.0;
       for (int c = 0; c < 3; ++c) {
-        o[2 + c] = uf_[3 * i + c];
-        o[5 + c] = pf_.total[3 * i + c] - (forces_->params().drag ? pf_.drag[3 * i + c] : 0.0);
+        P.couplingVel[i][c] = uf_[3 * i + c];
+        P.couplingForce[i][c] = pf_.total[3 * i + c] - (drag ? pf_.drag[3 * i + c] : 0.0);
       }
     }
-    int size;
-    MPI_Comm_size(comm, &size);
-    int cnt = 8 * n;
-    std::vector<int> counts(size), displs(size + 1, 0);
-    MPI_Allgather(&cnt, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-    for (int r = 0; r < size; ++r) displs[r + 1] = displs[r] + counts[r];
-    std::vector<double> all(displs[size]);
-    MPI_Allgatherv(mine.data(), cnt, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
-    for (size_t p = 0; p + 8 <= all.size(); p += 8) {
-      const size_t g = (size_t)all[p];
-      std::copy(&all[p + 1], &all[p + 8], &tab_[7 * g]);
-    }
   }
+  // Drag relaxed exactly over one DEM step (coefficient <= m/dt, stable for any
+  // response time) plus the explicit fluid forces.
+  static dem::V3 couplingForce(const dem::Particles &P, int i, double dt) {
+    const double c = P.couplingCoef[i], m = P.m[i];
+    const double ce = c > 0 ? m / dt * (1 - std::exp(-c * dt / m)) : 0.0;
+    dem::V3 f;
+    for (int k = 0; k < 3; ++k) f[k] = ce * (P.couplingVel[i][k] - P.v[i][k]) + P.couplingForce[i][k];
+    return f;
+  }
+
   // Largest and mean horizontal displacement of the top spheres (collective).
   void tipDisplacement(MPI_Comm comm, double &mx, double &mean) const {
     const dem::Particles &P = dem_->particles();
@@ -440,7 +429,7 @@ private:
   std::unique_ptr<couple::ExchangeDeposition> exchange_;
   std::unique_ptr<couple::FluidForces> forces_;
   couple::ParticleForces pf_;
-  std::vector<double> r_, up_, x_, uf_, nf_, gradP_, divTau_, tab_;
+  std::vector<double> r_, up_, x_, uf_, nf_, gradP_, divTau_;
   std::vector<couple::FluidSample> samples_;
 };
 
