@@ -148,4 +148,48 @@ void writeFields(MPI_Comm comm, const std::string &dir, const std::string &stem,
   std::fclose(x);
 }
 
+void writeParticles(MPI_Comm comm, const std::string &dir, const std::string &stem, int n, const double *x,
+                    const double *r, const double *v, const int64_t *id) {
+  const std::string h5 = dir + "/" + stem + ".h5";
+  long long total = 0, mine = n;
+  MPI_Allreduce(&mine, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
+  PetscViewer vw;
+  PetscViewerHDF5Open(comm, h5.c_str(), FILE_MODE_WRITE, &vw);
+  auto put = [&](const char *name, int bs, auto value) {
+    Vec V;
+    VecCreateMPI(comm, (PetscInt)n * bs, PETSC_DETERMINE, &V);
+    VecSetBlockSize(V, bs);
+    PetscScalar *a;
+    VecGetArray(V, &a);
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < bs; ++c) a[i * bs + c] = value(i, c);
+    VecRestoreArray(V, &a);
+    PetscObjectSetName((PetscObject)V, name);
+    VecView(V, vw);
+    VecDestroy(&V);
+  };
+  put("position", 3, [&](int i, int c) { return x[3 * i + c]; });
+  put("radius", 1, [&](int i, int) { return r[i]; });
+  put("velocity", 3, [&](int i, int c) { return v ? v[3 * i + c] : 0.0; });
+  put("id", 1, [&](int i, int) { return id ? (double)id[i] : 0.0; });
+  PetscViewerDestroy(&vw);
+  if (rankOf(comm) != 0) return;
+  FILE *f = std::fopen((dir + "/" + stem + ".xmf").c_str(), "w");
+  if (!f) return;
+  std::fprintf(f, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"particles\" GridType=\"Uniform\">\n");
+  std::fprintf(f, "   <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%lld\"/>\n", total);
+  std::fprintf(f, "   <Geometry GeometryType=\"XYZ\">\n    <DataItem Dimensions=\"%lld 3\" NumberType=\"Float\" "
+                  "Precision=\"8\" Format=\"HDF\">%s.h5:/position</DataItem>\n   </Geometry>\n",
+               total, stem.c_str());
+  const char *attrs[][2] = {{"radius", "Scalar"}, {"velocity", "Vector"}, {"id", "Scalar"}};
+  for (auto &a : attrs) {
+    const bool vec = std::string(a[1]) == "Vector";
+    std::fprintf(f, "   <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n    <DataItem Dimensions=\"%lld%s\" "
+                    "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s.h5:/%s</DataItem>\n   </Attribute>\n",
+                 a[0], a[1], total, vec ? " 3" : "", stem.c_str(), a[0]);
+  }
+  std::fprintf(f, "  </Grid>\n </Domain>\n</Xdmf>\n");
+  std::fclose(f);
+}
+
 } // namespace app

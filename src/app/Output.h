@@ -2,6 +2,7 @@
 // Results a script can read: summary.json (one object), history.csv (one row
 // per output step), and fields in HDF5 with an XDMF index for ParaView.
 #include <petscdmda.h>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -58,5 +59,10 @@ struct FieldSet {
 };
 void writeFields(MPI_Comm comm, const std::string &dir, const std::string &stem, const std::vector<FieldSet> &fields,
                  const double length[3], const int cells[3]);
+
+// Particles (owned by each rank, no gather) to DIR/<stem>.h5 with DIR/<stem>.xmf
+// (Polyvertex): position (n x 3), radius, velocity (n x 3, may be null), id.
+void writeParticles(MPI_Comm comm, const std::string &dir, const std::string &stem, int n, const double *x,
+                    const double *r, const double *v, const int64_t *id);
 
 } // namespace app

@@ -243,6 +243,13 @@ public:
       }
     }
 
+    {
+      const dem::Particles &Pw = dem_->particles();
+      static_assert(sizeof(dem::V3) == 3 * sizeof(double), "V3 is three packed doubles");
+      const bool any = Pw.nlocal > 0; // a rank may own no particles
+      writeParticles(ctx.comm, ctx.out.path(), "particles", Pw.nlocal, any ? &Pw.x[0].x : nullptr, Pw.r.data(),
+                     any ? &Pw.v[0].x : nullptr, Pw.gid.data());
+    }
     // Beam theory with the drag per length measured at the end: per fibre, the
     // fluid force on its free spheres over the length from the clamp.
     const int nf = (int)layout_.centres.size();
@@ -284,7 +291,10 @@ public:
                  {"pressure", cells_->dm1, cells_->pressure},
                  {"porosity", cells_->dm1, cells_->porosity}},
                 Ld, N);
+    long long brokenLocal = (long long)dem_->brokenBonds().size(), broken = 0;
+    MPI_Allreduce(&brokenLocal, &broken, 1, MPI_LONG_LONG, MPI_SUM, ctx.comm);
     s.set("tip_displacement_m", tipMax)
+        .set("broken_bonds", (int)broken)
         .set("mean_tip_displacement_m", tipMean)
         .set("mean_tip_displacement_x_m", tipX)
         .set("steps", (int)dem_->stepCount())

@@ -77,8 +77,9 @@ public:
         .set("dimensionless_permeability", K / (d_ * d_));
     if (model_ == "homogeneous") s.set("fluid_porosity", fluidPorosity_);
   }
-  void extraResults(Json &s) const override {
+  void finishRun(RunContext &ctx, Json &s) override {
     if (model_ != "particles") return;
+    writeParticles(ctx.comm, ctx.out.path(), "particles", (int)r_.size(), x_.data(), r_.data(), nullptr, nullptr);
     s.set("fibres", (int)layout_.centres.size())
         .set("spheres", (int)globalSpheres_)
         .set("achieved_porosity", layout_.porosity)

@@ -121,7 +121,7 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
       .set("superficial_velocity", set_.inletVelocity)
       .set("viscosity", set_.fluid.viscosity);
   results(summary, dp);
-  extraResults(summary);
+  finishRun(ctx, summary);
   return true;
 }
 

@@ -28,8 +28,8 @@ protected:
   // Fills the medium (porosity, exchange) once the grid, solver and cell
   // fields exist; the default prescribes the homogeneous zone.
   virtual void buildMedium(RunContext &ctx);
-  // Extra summary keys after the solve (particle scenes add theirs).
-  virtual void extraResults(Json &summary) const {}
+  // After the solve: extra output and summary keys (particle scenes add theirs).
+  virtual void finishRun(RunContext &ctx, Json &summary) {}
   FluidSetup set_;
   std::unique_ptr<mesh::Grid> grid_;
   std::unique_ptr<fvm::Medium> medium_;
