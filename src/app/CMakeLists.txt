@@ -1,6 +1,6 @@
 add_library(fibreperm_app Options.cpp Effects.cpp Output.cpp Scene.cpp FluidOptions.cpp
             scenes/ZoneFlow.cpp scenes/PorousSlabScene.cpp scenes/PermeabilityScene.cpp
-            DemOptions.cpp scenes/TensionScene.cpp scenes/CantileverScene.cpp
+            DemOptions.cpp BundleOptions.cpp scenes/TensionScene.cpp scenes/CantileverScene.cpp
             scenes/BendingScene.cpp)
 target_link_libraries(fibreperm_app PUBLIC fibreperm_couple)
 add_executable(fibreperm main.cpp)

@@ -16,6 +16,7 @@
 //      even though m/c is far shorter than the coupling step.
 //   6. couple_interval DEM steps.
 // docs/bending.md explains the choices.
+#include "app/BundleOptions.h"
 #include "app/DemOptions.h"
 #include "app/FluidOptions.h"
 #include "app/Scene.h"
@@ -49,25 +50,18 @@ public:
     set_.read(opt, def);
     fibre_.read(opt, opt.helpOnly() ? 0.0032 : set_.grid.length[2]);
     opt.group("Bundle");
-    n_ = opt.real("-fibre_porosity", 0.65, "", "bundle porosity, fibre volume counted as cylinders", 0.0, 1.0, true);
-    arrangement_ = opt.text("-fibre_arrangement", "square", "fibre layout in the bundle", {"square", "hexagonal", "random"});
-    seed_ = opt.integer("-fibre_seed", 1, "seed of the random arrangement", 0);
-    thickness_ = opt.real("-bundle_thickness", 0.005, "m", "bundle extent along the flow, centred in x", 0.0, 1e300, true);
+    bundle_.readBundle(opt);
+    bundle_.readLayout(opt);
+    n_ = bundle_.porosity;
+    thickness_ = bundle_.thickness;
     opt.group("bending scene: coupling");
     interval_ = opt.integer("-couple_interval", 0, "DEM steps per fluid step; 0: from -flow_cfl and the DEM step", 0);
     endTime_ = opt.real("-end_time", 0.02, "s", "simulated time", 0.0, 1e300, true);
     outInterval_ = opt.real("-output_interval", 0.0, "s", "simulated time between history rows; 0: every fluid step", 0.0);
-    vfMethod_ = opt.text("-couple_voidfraction", "exact", "void fraction: sphere-cell volumes", {"exact", "centre", "divided"});
-    floor_ = opt.real("-couple_porosity_floor", 0.05, "", "lowest porosity a cell may take (hits are counted)", 0.0, 1.0, true);
+    bundle_.readVoidFraction(opt);
     damping_ = opt.real("-damping_coefficient", 0.7, "", "local damping alpha (with effect 'damping')", 0.0, 1.0, false);
     if (opt.helpOnly()) return;
-    if (n_ >= 1.0) throw InputError("-fibre_porosity = 1 leaves no fibres: it must be < 1");
-    if (fibre_.fibre.length > set_.grid.length[2] * (1 + 1e-12))
-      throw InputError("-fibre_length " + fmt(fibre_.fibre.length) + " m does not fit in -domain_size Lz = " +
-                       fmt(set_.grid.length[2]) + " m");
-    if (thickness_ > set_.grid.length[0])
-      throw InputError("-bundle_thickness " + fmt(thickness_) + " m does not fit in -domain_size Lx = " +
-                       fmt(set_.grid.length[0]) + " m");
+    bundle_.checkFits(set_.grid, fibre_.fibre.length);
   }
 
   void setup(RunContext &ctx) override {
@@ -87,21 +81,7 @@ public:
     // Bundle layout (the permeability scene's), bottom end clamped at z = 0.
     dem::FibreSpec f = fibre_.fibre;
     f.ends = dem::EndCondition::BottomFixed;
-    dem::BundleSpec b;
-    b.domain = {set_.grid.length[0], set_.grid.length[1], set_.grid.length[2]};
-    b.porosity = n_;
-    b.thickness = thickness_;
-    b.arrangement = arrangement_ == "square" ? dem::Arrangement::Square
-                    : arrangement_ == "hexagonal" ? dem::Arrangement::Hexagonal
-                                                  : dem::Arrangement::Random;
-    b.seed = (uint64_t)seed_;
-    b.periodicY = grid_->periodic(1);
-    b.zBase = 0;
-    try {
-      layout_ = dem::layoutBundle(f, b);
-    } catch (const std::invalid_argument &e) {
-      throw InputError(std::string("-fibre_porosity/-fibre_arrangement: ") + e.what());
-    }
+    layout_ = bundle_.layout(f, *grid_, 0.0);
     nsf_ = layout_.spheresPerFibre;
     clamped_ = std::max(1, f.clampedSpheres);
     if (nsf_ < clamped_ + 2) throw InputError("-fibre_length too short: a fibre needs at least 3 spheres");
@@ -126,14 +106,7 @@ public:
     }
     dtDem_ = dem_->timeStep();
 
-    couple::VoidFractionParams vp;
-    try {
-      vp.method = couple::parseVoidFractionMethod(vfMethod_);
-    } catch (const std::invalid_argument &e) {
-      throw InputError(std::string("-couple_voidfraction: ") + e.what());
-    }
-    vp.porosityFloor = floor_;
-    vf_ = std::make_unique<couple::VoidFraction>(*grid_, vp);
+    vf_ = std::make_unique<couple::VoidFraction>(*grid_, bundle_.voidFraction());
     try {
       vfReport_ = vf_->compute(dem_->particles(), *medium_);
     } catch (const std::invalid_argument &e) {
@@ -155,7 +128,7 @@ public:
     // Fluid step: the CFL bound with the interstitial velocity the densest cell
     // would see (U / n_min), in whole DEM steps.
     double hmin = std::min({grid_->h(0), grid_->h(1), grid_->h(2)});
-    const double nmin = std::max(floor_, vfReport_.minPorosity);
+    const double nmin = std::max(bundle_.porosityFloor, vfReport_.minPorosity);
     const double uEst = std::max(set_.inletVelocity, 1e-12) / nmin;
     const double dtCfl = set_.solver.cfl * hmin / uEst;
     if (interval_ == 0) interval_ = (int)std::max(1.0, std::floor(dtCfl / dtDem_ * (1 + 1e-12)));
@@ -163,7 +136,8 @@ public:
     fluidSteps_ = std::max(1L, (long)std::ceil(endTime_ / dtFluid_ - 1e-9));
     ctx.say("  bundle: %zu fibres of %d spheres (%ld spheres), %s, porosity %.4f (target %.4f), bottom clamped, void "
             "fraction %s (min cell porosity %.4f)\n",
-            layout_.centres.size(), nsf_, nGlobal_, arrangement_.c_str(), layout_.porosity, n_, vfMethod_.c_str(),
+            layout_.centres.size(), nsf_, nGlobal_, bundle_.arrangement.c_str(), layout_.porosity, n_,
+            bundle_.voidFractionMethod.c_str(),
             vfReport_.minPorosity);
     ctx.say("  DEM time step %.4g s (critical %.4g s); fluid step %.4g s = %d DEM steps (CFL bound %.4g s at "
             "u = U/n_min = %.4g m/s, -flow_cfl %g)\n",
@@ -324,8 +298,8 @@ public:
         .set("porosity", n_)
         .set("achieved_porosity", layout_.porosity)
         .set("bundle_thickness", thickness_)
-        .set("fibre_arrangement", arrangement_)
-        .set("voidfraction_method", vfMethod_)
+        .set("fibre_arrangement", bundle_.arrangement)
+        .set("voidfraction_method", bundle_.voidFractionMethod)
         .set("porosity_floor_hits", (int)vfReport_.floorHits)
         .set("min_cell_porosity", vfReport_.minPorosity);
     return true;
@@ -422,9 +396,9 @@ private:
   FluidSetup set_;
   FibreSetup fibre_;
   dem::FibreSpec fibreSpec_;
-  double n_ = 0.65, thickness_ = 0.005, endTime_ = 0.02, outInterval_ = 0, floor_ = 0.05, damping_ = 0.7;
-  std::string arrangement_ = "square", vfMethod_ = "exact";
-  int seed_ = 1, interval_ = 0, nsf_ = 0, clamped_ = 1;
+  double n_ = 0.65, thickness_ = 0.005, endTime_ = 0.02, outInterval_ = 0, damping_ = 0.7;
+  BundleSetup bundle_;
+  int interval_ = 0, nsf_ = 0, clamped_ = 1;
   long nGlobal_ = 0, fluidSteps_ = 0;
   double dtDem_ = 0, dtFluid_ = 0;
   dem::BundleLayout layout_;

@@ -5,6 +5,7 @@
 // (Picard) solve, and no DEM integration runs.
 //   -bundle_model particles   (default) spheres, exact void fraction (seed eq. 5), Di Felice drag per sphere
 //   -bundle_model homogeneous a uniform bed with the same sphere number density (no particles)
+#include "app/BundleOptions.h"
 #include "app/scenes/ZoneFlow.h"
 #include "couple/DiFelice.h"
 #include "couple/Exchange.h"
@@ -31,27 +32,24 @@ public:
     readCommon(opt, def);
     opt.group("Fibres and bundle");
     d_ = opt.real("-fibre_diameter", 80e-6, "m", "fibre (sphere) diameter d", 0.0, 1e300, true);
-    n_ = opt.real("-fibre_porosity", 0.65, "", "bundle porosity, fibre volume counted as cylinders", 0.0, 1.0, true);
     s_ = opt.real("-fibre_sphere_spacing", 1.0, "", "sphere centre distance over d", 0.5, 1e300, false);
-    thickness_ = opt.real("-bundle_thickness", 0.005, "m", "bundle extent along the flow, centred in x", 0.0, 1e300, true);
+    bundle_.readBundle(opt);
+    n_ = bundle_.porosity;
+    thickness_ = bundle_.thickness;
     model_ = opt.text("-bundle_model", "particles", "fibres as spheres, or a homogeneous bed of the same spheres",
                       {"particles", "homogeneous"});
     if (model_ == "particles" || opt.helpOnly()) {
       length_ = opt.real("-fibre_length", 0.0, "m", "fibre length along z; 0: the domain height Lz", 0.0);
-      arrangement_ = opt.text("-fibre_arrangement", "square", "fibre layout in the bundle", {"square", "hexagonal", "random"});
-      seed_ = opt.integer("-fibre_seed", 1, "seed of the random arrangement", 0);
-      vfMethod_ = opt.text("-couple_voidfraction", "exact", "void fraction: sphere-cell volumes", {"exact", "centre", "divided"});
-      floor_ = opt.real("-couple_porosity_floor", 0.05, "", "lowest porosity a cell may take (hits are counted)", 0.0, 1.0, true);
+      bundle_.readLayout(opt);
+      bundle_.readVoidFraction(opt);
     }
     if (opt.helpOnly()) return;
-    if (n_ >= 1.0) throw InputError("-fibre_porosity = 1 leaves no fibres: it must be < 1");
     numberDensity_ = 4.0 * (1.0 - n_) / (kPi * d_ * d_ * d_ * s_);
     fluidPorosity_ = 1.0 - numberDensity_ * kPi * d_ * d_ * d_ / 6.0;
     if (fluidPorosity_ <= 0) throw InputError("-fibre_sphere_spacing too small for -fibre_porosity: spheres overfill the bundle");
     if (model_ == "particles") {
       if (length_ == 0) length_ = set_.grid.length[2];
-      if (length_ > set_.grid.length[2] * (1 + 1e-12))
-        throw InputError("-fibre_length " + fmt(length_) + " m does not fit in -domain_size Lz = " + fmt(set_.grid.length[2]) + " m");
+      bundle_.checkFits(set_.grid, length_);
     }
   }
   // Homogeneous model (also the zone ZoneFlow would build).
@@ -83,8 +81,8 @@ public:
     s.set("fibres", (int)layout_.centres.size())
         .set("spheres", (int)globalSpheres_)
         .set("achieved_porosity", layout_.porosity)
-        .set("fibre_arrangement", arrangement_)
-        .set("voidfraction_method", vfMethod_)
+        .set("fibre_arrangement", bundle_.arrangement)
+        .set("voidfraction_method", bundle_.voidFractionMethod)
         .set("porosity_floor_hits", (int)vfReport_.floorHits)
         .set("min_cell_porosity", vfReport_.minPorosity)
         .set("solid_volume_error", vfReport_.solidVolume / vfReport_.particleVolume - 1);
@@ -98,20 +96,7 @@ private:
     f.length = length_;
     f.spacingRatio = s_;
     f.ends = dem::EndCondition::BothFixed;
-    dem::BundleSpec b;
-    b.domain = {set_.grid.length[0], set_.grid.length[1], set_.grid.length[2]};
-    b.porosity = n_;
-    b.thickness = thickness_;
-    b.arrangement = arrangement_ == "square" ? dem::Arrangement::Square
-                    : arrangement_ == "hexagonal" ? dem::Arrangement::Hexagonal
-                                                  : dem::Arrangement::Random;
-    b.seed = (uint64_t)seed_;
-    b.periodicY = grid_->periodic(1);
-    try {
-      layout_ = dem::layoutBundle(f, b);
-    } catch (const std::invalid_argument &e) {
-      throw InputError(std::string("-fibre_porosity/-fibre_arrangement: ") + e.what());
-    }
+    layout_ = bundle_.layout(f, *grid_, 0.0);
     const mesh::Decomposition &dec = grid_->decomposition();
     const double r = 0.5 * d_, zBase = 0.5 * (set_.grid.length[2] - length_);
     x_.clear();
@@ -126,12 +111,9 @@ private:
     long mine = (long)r_.size();
     MPI_Allreduce(&mine, &globalSpheres_, 1, MPI_LONG, MPI_SUM, ctx.comm);
     ctx.say("  bundle: %zu fibres of %d spheres (%ld spheres), %s, porosity %.4f (target %.4f), void fraction %s\n",
-            layout_.centres.size(), layout_.spheresPerFibre, globalSpheres_, arrangement_.c_str(), layout_.porosity, n_,
-            vfMethod_.c_str());
-    couple::VoidFractionParams vp;
-    vp.method = couple::parseVoidFractionMethod(vfMethod_);
-    vp.porosityFloor = floor_;
-    vf_ = std::make_unique<couple::VoidFraction>(*grid_, vp);
+            layout_.centres.size(), layout_.spheresPerFibre, globalSpheres_, bundle_.arrangement.c_str(), layout_.porosity,
+            n_, bundle_.voidFractionMethod.c_str());
+    vf_ = std::make_unique<couple::VoidFraction>(*grid_, bundle_.voidFraction());
     vfReport_ = vf_->compute(x_.data(), r_.data(), (int)r_.size(), *medium_);
     if (!ctx.effects.has("drag")) return; // fixed geometry without drag: porosity only
     interp_ = std::make_unique<couple::Interpolation>(*grid_, set_.fluid.viscosity);
@@ -157,10 +139,10 @@ private:
     });
   }
 
-  double d_ = 80e-6, n_ = 0.65, s_ = 1.0, length_ = 0, floor_ = 0.05;
+  double d_ = 80e-6, n_ = 0.65, s_ = 1.0, length_ = 0;
   double numberDensity_ = 0, fluidPorosity_ = 1;
-  std::string model_ = "particles", arrangement_ = "square", vfMethod_ = "exact";
-  int seed_ = 1;
+  std::string model_ = "particles";
+  BundleSetup bundle_;
   dem::BundleLayout layout_;
   long globalSpheres_ = 0;
   std::vector<double> x_, r_, up_, uf_, nf_;
