@@ -1,4 +1,5 @@
 #include "app/FluidOptions.h"
+#include "app/Output.h"
 
 namespace app {
 
@@ -58,6 +59,18 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
     if (!solver.brinkmanSchur)
       throw InputError("-pressure_pc_type mg needs -flow_schur brinkman (selfp has no grid hierarchy)");
   }
+}
+
+void writeFluidFields(MPI_Comm comm, const std::string &dir, const mesh::Grid &grid, const fvm::FlowSolver &solver,
+                      const fvm::Medium &medium, fvm::CellFields &cells) {
+  cells.fill(solver.assembler(), grid, medium, solver.state());
+  const auto &g = grid.spec();
+  const double L[3] = {g.length[0], g.length[1], g.length[2]};
+  const int N[3] = {g.cells[0], g.cells[1], g.cells[2]};
+  writeFields(comm, dir, "fields",
+              {{"velocity", cells.dm3, cells.velocity}, {"pressure", cells.dm1, cells.pressure},
+               {"porosity", cells.dm1, cells.porosity}},
+              L, N);
 }
 
 } // namespace app

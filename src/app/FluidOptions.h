@@ -1,6 +1,7 @@
 #pragma once
 // Options shared by every scene with a fluid: grid, fluid, solver.
 #include "app/Options.h"
+#include "fvm/FlowDiagnostics.h"
 #include "fvm/FlowSolver.h"
 #include "mesh/Grid.h"
 
@@ -14,5 +15,10 @@ struct FluidSetup {
   // Reads the options; defaults given by the scene.
   void read(OptionReader &opt, const mesh::GridSpec &defGrid);
 };
+
+// Cell-centred velocity, pressure and porosity of the current state to
+// DIR/fields.h5 + fields.xmf (fills `cells` from the state first).
+void writeFluidFields(MPI_Comm comm, const std::string &dir, const mesh::Grid &grid, const fvm::FlowSolver &solver,
+                      const fvm::Medium &medium, fvm::CellFields &cells);
 
 } // namespace app

@@ -257,14 +257,7 @@ public:
             "%.5g m (%+.2f %%), discrete-load beam %.5g m\n",
             tipMax, tipX, qMean, theory, theory != 0 ? 100 * (tipX / theory - 1) : 0.0, disc);
 
-    cells_->fill(solver_->assembler(), *grid_, *medium_, solver_->state());
-    const double Ld[3] = {set_.grid.length[0], set_.grid.length[1], set_.grid.length[2]};
-    const int N[3] = {set_.grid.cells[0], set_.grid.cells[1], set_.grid.cells[2]};
-    writeFields(ctx.comm, ctx.out.path(), "fields",
-                {{"velocity", cells_->dm3, cells_->velocity},
-                 {"pressure", cells_->dm1, cells_->pressure},
-                 {"porosity", cells_->dm1, cells_->porosity}},
-                Ld, N);
+    writeFluidFields(ctx.comm, ctx.out.path(), *grid_, *solver_, *medium_, *cells_);
     long long brokenLocal = (long long)dem_->brokenBonds().size(), broken = 0;
     MPI_Allreduce(&brokenLocal, &broken, 1, MPI_LONG_LONG, MPI_SUM, ctx.comm);
     s.set("tip_displacement_m", tipMax)

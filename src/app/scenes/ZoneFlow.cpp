@@ -104,14 +104,7 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
   else pb = line(centre(id), pm[id], centre(id + 1), pm[id + 1], xb);
   const double dp = pa - pb;
   const double div = fvm::maxDivergence(solver_->assembler(), *grid_, *medium_, solver_->state());
-  cells_->fill(solver_->assembler(), *grid_, *medium_, solver_->state());
-  const double L[3] = {set_.grid.length[0], set_.grid.length[1], set_.grid.length[2]};
-  const int N[3] = {set_.grid.cells[0], set_.grid.cells[1], set_.grid.cells[2]};
-  writeFields(ctx.comm, ctx.out.path(), "fields",
-              {{"velocity", cells_->dm3, cells_->velocity},
-               {"pressure", cells_->dm1, cells_->pressure},
-               {"porosity", cells_->dm1, cells_->porosity}},
-              L, N);
+  writeFluidFields(ctx.comm, ctx.out.path(), *grid_, *solver_, *medium_, *cells_);
   summary.set("pressure_drop_Pa", dp)
       .set("inlet_pressure_Pa", fvm::inletPressure(pm))
       .set("picard_iterations", rep.picardIterations)
