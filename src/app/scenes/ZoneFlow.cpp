@@ -80,6 +80,7 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
   PetscLogStagePush(ctx.effects.stage("flow"));
   auto rep = solver_->solveSteady(*medium_);
   PetscLogStagePop();
+  solver_->setMonitor(nullptr); // it refers to this call's history and counters
   if (!rep.converged) {
     failure = rep.reason;
     return false;
