@@ -208,6 +208,14 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
       PetscInt its;
       KSPGetIterationNumber(ksp_, &its);
       rep.linearIterations += (int)its;
+      KSPConvergedReason polish;
+      KSPGetConvergedReason(ksp_, &polish);
+      if (polish < 0) { // div(n U) = q would not hold to -flow_linear_rtol: no converged summary
+        rep.reason = std::string("flow: the final tight linear solve (-flow_linear_rtol) failed: ") +
+                     KSPConvergedReasons[polish] + " after " + std::to_string(its) +
+                     " iterations (raise -flow_linear_max_it)";
+        return rep;
+      }
       rep.converged = true;
       return rep;
     }
