@@ -1,5 +1,6 @@
 add_subdirectory(fvm)
 add_subdirectory(app)
+add_subdirectory(mesh)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)
   add_subdirectory(dem)
 endif()

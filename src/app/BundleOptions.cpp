@@ -30,8 +30,12 @@ void BundleSetup::checkFits(const mesh::GridSpec &g, double fibreLength) const {
 }
 
 dem::BundleLayout BundleSetup::layout(const dem::FibreSpec &f, const mesh::Grid &grid, double zBase) const {
+  return layout(f, grid.spec(), zBase);
+}
+
+dem::BundleLayout BundleSetup::layout(const dem::FibreSpec &f, const mesh::GridSpec &grid, double zBase) const {
   dem::BundleSpec b;
-  const auto &L = grid.spec().length;
+  const auto &L = grid.length;
   b.domain = {L[0], L[1], L[2]};
   b.porosity = porosity;
   b.thickness = thickness;
@@ -39,7 +43,7 @@ dem::BundleLayout BundleSetup::layout(const dem::FibreSpec &f, const mesh::Grid 
                   : arrangement == "hexagonal" ? dem::Arrangement::Hexagonal
                                                : dem::Arrangement::Random;
   b.seed = (uint64_t)seed;
-  b.periodicY = grid.periodic(1);
+  b.periodicY = grid.sideY == mesh::SideKind::Periodic;
   b.zBase = zBase;
   try {
     return dem::layoutBundle(f, b);
@@ -53,6 +57,45 @@ couple::VoidFractionParams BundleSetup::voidFraction() const {
   vp.method = couple::parseVoidFractionMethod(voidFractionMethod); // validated by readVoidFraction
   vp.porosityFloor = porosityFloor;
   return vp;
+}
+
+void BundleSetup::readBalance(OptionReader &opt, double defaultParticleWeight) {
+  opt.group("Load balance");
+  balance = opt.text("-balance", "none",
+                     "rank decomposition: none = PETSc's even split of cells, particles = DMDA ownership ranges "
+                     "that balance cells + -balance_particle_weight x spheres per rank",
+                     {"none", "particles"});
+  balanceParticleWeight = opt.real("-balance_particle_weight", defaultParticleWeight, "cells",
+                                   "-balance particles: work of one sphere counted in fluid cells", 0.0, 1e6, false);
+}
+
+mesh::GridSpec BundleSetup::balancedGrid(MPI_Comm comm, const mesh::GridSpec &spec, const dem::FibreSpec &f,
+                                         double zBase) const {
+  if (balance == "none") return spec;
+  for (int d = 0; d < 3; ++d)
+    if (!spec.ownership[d].empty()) throw InputError("-balance particles sets the ownership ranges itself");
+  const dem::BundleLayout lay = layout(f, spec, zBase);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  // Every rank knows the layout; each contributes every size-th fibre (counts are summed).
+  const std::vector<double> x = sphereCentres(lay, 0.5 * f.diameter, zBase, rank, size);
+  try {
+    return mesh::weightedOwnership(comm, spec, x.data(), (int)(x.size() / 3), partitionCost());
+  } catch (const std::invalid_argument &e) {
+    throw InputError(std::string("-balance particles: ") + e.what() + " (fewer cells than ranks in a direction?)");
+  }
+}
+
+std::vector<double> sphereCentres(const dem::BundleLayout &layout, double radius, double zBase, int offset,
+                                  int stride) {
+  std::vector<double> x;
+  for (size_t i = offset; i < layout.centres.size(); i += stride)
+    for (int k = 0; k < layout.spheresPerFibre; ++k) {
+      const double p[3] = {layout.centres[i][0], layout.centres[i][1], zBase + radius + k * layout.spacing};
+      x.insert(x.end(), p, p + 3);
+    }
+  return x;
 }
 
 } // namespace app

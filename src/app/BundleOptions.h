@@ -5,6 +5,7 @@
 #include "couple/VoidFraction.h"
 #include "dem/FibreBuilder.h"
 #include "mesh/Grid.h"
+#include "mesh/WeightedPartition.h"
 
 namespace app {
 
@@ -15,6 +16,8 @@ struct BundleSetup {
   int seed = 1;
   std::string voidFractionMethod = "exact";
   double porosityFloor = 0.05;
+  std::string balance = "none";     // rank decomposition: none (PETSc's even split) or particles
+  double balanceParticleWeight = 1; // work of one sphere in fluid cells (cost model of -balance particles)
 
   void readBundle(OptionReader &opt);       // -fibre_porosity, -bundle_thickness
   void readLayout(OptionReader &opt);       // -fibre_arrangement, -fibre_seed
@@ -23,7 +26,22 @@ struct BundleSetup {
   void checkFits(const mesh::GridSpec &g, double fibreLength) const;
   // Fibre axes in the box (InputError if the arrangement cannot reach the porosity).
   dem::BundleLayout layout(const dem::FibreSpec &f, const mesh::Grid &grid, double zBase) const;
+  // The same from the grid spec alone (before the grid exists).
+  dem::BundleLayout layout(const dem::FibreSpec &f, const mesh::GridSpec &grid, double zBase) const;
   couple::VoidFractionParams voidFraction() const;
+
+  // -balance, -balance_particle_weight (default given by the scene: its measured cost ratio).
+  void readBalance(OptionReader &opt, double defaultParticleWeight);
+  mesh::PartitionCost partitionCost() const { return {1.0, balanceParticleWeight, 1}; }
+  // The grid spec to build the fluid grid from: `spec` unchanged for -balance none;
+  // for -balance particles, ownership ranges that balance cells + weight * spheres
+  // per rank for the spheres of this bundle (layout from `spec`, fibres with
+  // bottom end at zBase, as dem::addBundle places them). Collective over comm.
+  mesh::GridSpec balancedGrid(MPI_Comm comm, const mesh::GridSpec &spec, const dem::FibreSpec &f, double zBase) const;
 };
+
+// Sphere centres of a layout (fibre bottom at zBase): fibres i with i % stride == offset.
+std::vector<double> sphereCentres(const dem::BundleLayout &layout, double radius, double zBase, int offset = 0,
+                                  int stride = 1);
 
 } // namespace app

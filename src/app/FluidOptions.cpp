@@ -1,5 +1,6 @@
 #include "app/FluidOptions.h"
 #include "app/Output.h"
+#include <cstdlib>
 
 namespace app {
 
@@ -12,6 +13,49 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
     grid.cells[d] = opt.integer(gname[d], def.cells[d], "fluid cells in this direction", 1);
     grid.procs[d] = opt.integer(gpro[d], PETSC_DECIDE, "ranks in this direction (PETSC_DECIDE = -1)", -1);
     if (grid.procs[d] == 0) throw InputError(std::string(gpro[d]) + " must be >= 1 (or -1 to let PETSc decide)");
+  }
+  // Explicit DMDA ownership ranges (PETSc has no command-line option for them).
+  const char *oname[3] = {"-da_ownership_x", "-da_ownership_y", "-da_ownership_z"};
+  int worldSize = 1;
+  MPI_Comm_size(PETSC_COMM_WORLD, &worldSize);
+  long rankProduct = 1;
+  bool anyOwnership = false;
+  for (int d = 0; d < 3; ++d) {
+    const auto own = opt.list(oname[d], "cells per rank along this direction, comma separated (sum = -da_grid_*; "
+                                        "absent: PETSc's even split)");
+    grid.ownership[d].clear();
+    if (own.empty()) {
+      rankProduct *= grid.procs[d] > 0 ? grid.procs[d] : 0;
+      continue;
+    }
+    anyOwnership = true;
+    long sum = 0;
+    for (const auto &t : own) {
+      char *end = nullptr;
+      const long v = std::strtol(t.c_str(), &end, 10);
+      if (t.empty() || *end || v < 1)
+        throw InputError(std::string(oname[d]) + ": '" + t + "' is not a positive cell count");
+      grid.ownership[d].push_back((PetscInt)v);
+      sum += v;
+    }
+    if (sum != grid.cells[d])
+      throw InputError(std::string(oname[d]) + " sums to " + std::to_string(sum) + " cells, but " + gname[d] + " = " +
+                       std::to_string(grid.cells[d]));
+    if (grid.procs[d] > 0 && grid.procs[d] != (int)own.size())
+      throw InputError(std::string(oname[d]) + " has " + std::to_string(own.size()) + " entries but " + gpro[d] +
+                       " = " + std::to_string(grid.procs[d]));
+    grid.procs[d] = (int)own.size();
+    rankProduct *= grid.procs[d];
+  }
+  if (!opt.helpOnly() && anyOwnership) {
+    // Directions without ranges need -da_processors_* so the rank grid is known.
+    for (int d = 0; d < 3; ++d)
+      if (grid.ownership[d].empty() && grid.procs[d] <= 0)
+        throw InputError(std::string(oname[d]) + " or " + gpro[d] + " is needed with " +
+                         (d ? oname[0] : oname[1]) + " (the rank grid must be complete)");
+    if (rankProduct != worldSize)
+      throw InputError("-da_ownership_*/-da_processors_* describe " + std::to_string(rankProduct) +
+                       " ranks, the run has " + std::to_string(worldSize));
   }
   grid.sideY = mesh::parseSideKind(opt.text("-boundary_y", mesh::sideKindName(def.sideY),
                                             "boundary on y = 0 and y = Ly", {"periodic", "slip", "wall"}));

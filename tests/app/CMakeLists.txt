@@ -17,3 +17,7 @@ foreach(np 1 2)
   set_tests_properties(app_bending_np${np} PROPERTIES TIMEOUT 600 LABELS "app;np${np}"
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
 endforeach()
+# Load balance (issue 6): -balance particles gives the default's K; K on 1, 2, 4, 8 ranks.
+add_test(NAME app_balance COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/balance.py)
+set_tests_properties(app_balance PROPERTIES TIMEOUT 600 LABELS "app;np8" PROCESSORS 2
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")

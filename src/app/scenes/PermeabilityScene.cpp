@@ -5,6 +5,7 @@
 // (Picard) solve, and no DEM integration runs.
 //   -bundle_model particles   (default) spheres, exact void fraction (seed eq. 5), Di Felice drag per sphere
 //   -bundle_model homogeneous a uniform bed with the same sphere number density (no particles)
+//   -balance particles        DMDA ownership ranges weighted by cells + spheres per rank (docs/scaling.md)
 #include "app/BundleOptions.h"
 #include "app/scenes/ZoneFlow.h"
 #include "couple/DiFelice.h"
@@ -19,6 +20,9 @@ namespace app {
 namespace {
 
 const double kPi = 3.14159265358979323846;
+// -balance_particle_weight default: the measured work of one sphere per Picard
+// iteration (drag stage) over that of one fluid cell (flow stage), docs/scaling.md.
+const double kParticleWeight = 0.02;
 
 class PermeabilityScene : public ZoneFlow {
 public:
@@ -42,6 +46,7 @@ public:
       length_ = opt.real("-fibre_length", 0.0, "m", "fibre length along z; 0: the domain height Lz", 0.0);
       bundle_.readLayout(opt);
       bundle_.readVoidFraction(opt);
+      bundle_.readBalance(opt, kParticleWeight);
     }
     if (opt.helpOnly()) return;
     numberDensity_ = 4.0 * (1.0 - n_) / (kPi * d_ * d_ * d_ * s_);
@@ -50,6 +55,25 @@ public:
     if (model_ == "particles") {
       if (length_ == 0) length_ = set_.grid.length[2];
       bundle_.checkFits(set_.grid, length_);
+    }
+  }
+  void setup(RunContext &ctx) override {
+    if (model_ == "particles") {
+      // The decomposition (balanced or PETSc's) is fixed before the grid is built.
+      set_.grid = bundle_.balancedGrid(ctx.comm, set_.grid, fibreSpec(), zBase());
+    }
+    ZoneFlow::setup(ctx);
+    if (model_ == "particles") {
+      const mesh::Decomposition &dec = grid_->decomposition();
+      std::string own[3];
+      for (int d = 0; d < 3; ++d)
+        for (size_t p = 0; p + 1 < dec.cuts(d).size(); ++p) {
+          const double h = grid_->h(d);
+          own[d] += (p ? "," : "") + std::to_string((long)std::llround((dec.cuts(d)[p + 1] - dec.cuts(d)[p]) / h));
+        }
+      ctx.say("  decomposition (-balance %s): %d x %d x %d ranks, cells per rank x [%s] y [%s] z [%s]\n",
+              bundle_.balance.c_str(), dec.procs()[0], dec.procs()[1], dec.procs()[2], own[0].c_str(), own[1].c_str(),
+              own[2].c_str());
     }
   }
   // Homogeneous model (also the zone ZoneFlow would build).
@@ -86,28 +110,56 @@ public:
         .set("porosity_floor_hits", (int)vfReport_.floorHits)
         .set("min_cell_porosity", vfReport_.minPorosity)
         .set("solid_volume_error", vfReport_.solidVolume / vfReport_.particleVolume - 1);
+    // Load per rank (the cost model of -balance) and the measured drag work per rank.
+    const mesh::Int3 c = grid_->ownedCount();
+    const mesh::RankLoad load =
+        mesh::rankLoad(ctx.comm, (long)c[0] * c[1] * c[2], (long)r_.size(), bundle_.partitionCost());
+    double t[2] = {particleTime_, particleTime_};
+    MPI_Allreduce(MPI_IN_PLACE, &t[0], 1, MPI_DOUBLE, MPI_MAX, ctx.comm);
+    MPI_Allreduce(MPI_IN_PLACE, &t[1], 1, MPI_DOUBLE, MPI_SUM, ctx.comm);
+    const double tMean = t[1] / ctx.ranks;
+    const mesh::Decomposition &dec = grid_->decomposition();
+    std::vector<int> own;
+    for (size_t p = 0; p + 1 < dec.cuts(0).size(); ++p)
+      own.push_back((int)std::llround((dec.cuts(0)[p + 1] - dec.cuts(0)[p]) / grid_->h(0)));
+    s.set("balance", bundle_.balance)
+        .set("balance_particle_weight", bundle_.balanceParticleWeight)
+        .set("procs", std::vector<int>{dec.procs()[0], dec.procs()[1], dec.procs()[2]})
+        .set("ownership_x", own)
+        .set("cells_per_rank_max", (int)load.cellsMax)
+        .set("cells_per_rank_mean", load.cellsMean)
+        .set("particles_per_rank_max", (int)load.particlesMax)
+        .set("particles_per_rank_mean", load.particlesMean)
+        .set("particle_imbalance", load.particleImbalance())
+        .set("work_imbalance", load.workImbalance())
+        .set("particle_time_max_s", t[0])
+        .set("particle_time_mean_s", tMean)
+        .set("particle_time_imbalance", tMean > 0 ? t[0] / tMean : 1.0);
   }
 
 private:
-  void buildParticles(RunContext &ctx) {
-    // Layout of the fibre axes, then the spheres this rank owns.
+  dem::FibreSpec fibreSpec() const {
     dem::FibreSpec f;
     f.diameter = d_;
     f.length = length_;
     f.spacingRatio = s_;
     f.ends = dem::EndCondition::BothFixed;
-    layout_ = bundle_.layout(f, *grid_, 0.0);
+    return f;
+  }
+  double zBase() const { return 0.5 * (set_.grid.length[2] - length_); } // fibres centred in z
+  void buildParticles(RunContext &ctx) {
+    // Layout of the fibre axes, then the spheres this rank owns.
+    layout_ = bundle_.layout(fibreSpec(), *grid_, 0.0);
     const mesh::Decomposition &dec = grid_->decomposition();
-    const double r = 0.5 * d_, zBase = 0.5 * (set_.grid.length[2] - length_);
+    const double r = 0.5 * d_;
+    const std::vector<double> all = sphereCentres(layout_, r, zBase());
     x_.clear();
     r_.clear();
-    for (auto &c : layout_.centres)
-      for (int k = 0; k < layout_.spheresPerFibre; ++k) {
-        double p[3] = {c[0], c[1], zBase + r + k * layout_.spacing};
-        if (dec.ownerOf(p) != dec.rank()) continue;
-        x_.insert(x_.end(), p, p + 3);
-        r_.push_back(r);
-      }
+    for (size_t i = 0; i < all.size(); i += 3) {
+      if (dec.ownerOf(&all[i]) != dec.rank()) continue;
+      x_.insert(x_.end(), &all[i], &all[i] + 3);
+      r_.push_back(r);
+    }
     long mine = (long)r_.size();
     MPI_Allreduce(&mine, &globalSpheres_, 1, MPI_LONG, MPI_SUM, ctx.comm);
     ctx.say("  bundle: %zu fibres of %d spheres (%ld spheres), %s, porosity %.4f (target %.4f), void fraction %s\n",
@@ -132,8 +184,11 @@ private:
       PetscLogStagePush(ctx.effects.stage("drag"));
       cells_->fill(solver_->assembler(), *grid_, m, state);
       interp_->update(cells_->velocity, cells_->pressure, &m);
+      // The per-sphere part (no communication): timed for the load-balance report.
+      const double t0 = MPI_Wtime();
       interp_->sampleFootprint(vf_->footprints(), uf_.data(), nf_.data());
       forces_->compute(n, r_.data(), up_.data(), uf_.data(), nf_.data(), nullptr, nullptr, pf_);
+      particleTime_ += MPI_Wtime() - t0;
       exchange_->deposit(vf_->footprints(), pf_.coefficient.data(), up_.data(), nullptr, m);
       PetscLogStagePop();
     });
@@ -145,6 +200,7 @@ private:
   BundleSetup bundle_;
   dem::BundleLayout layout_;
   long globalSpheres_ = 0;
+  double particleTime_ = 0; // s this rank spent in the per-sphere drag work
   std::vector<double> x_, r_, up_, uf_, nf_;
   std::unique_ptr<couple::VoidFraction> vf_;
   couple::VoidFractionReport vfReport_;

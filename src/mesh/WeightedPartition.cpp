@@ -1,0 +1,133 @@
+#include "mesh/WeightedPartition.h"
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace mesh {
+
+namespace {
+
+// Can w be cut into exactly `parts` contiguous pieces, each of >= minCount
+// entries and sum <= B? reach[j][i]: the first i entries split into j such
+// pieces. With w >= 0 the prefix sums S rise, so the admissible starts k of a
+// piece ending at i form the range [first k with S[k] >= S[i] - B, i - minCount],
+// checked in O(1) with a running count of reachable positions. O(parts * n).
+// On success and with `out`, backtracks one such split.
+bool feasible(const std::vector<double> &S, int parts, int minCount, double B, std::vector<PetscInt> *out) {
+  const int n = (int)S.size() - 1;
+  std::vector<std::vector<char>> reach(parts + 1, std::vector<char>(n + 1, 0));
+  reach[0][0] = 1;
+  std::vector<int> count(n + 2);
+  for (int j = 1; j <= parts; ++j) {
+    count[0] = 0;
+    for (int i = 0; i <= n; ++i) count[i + 1] = count[i] + reach[j - 1][i];
+    int k0 = 0;
+    for (int i = 0; i <= n; ++i) {
+      while (k0 < i && S[i] - S[k0] > B) ++k0;
+      const int k1 = i - minCount;
+      reach[j][i] = k1 >= k0 && count[k1 + 1] - count[k0] > 0;
+    }
+  }
+  if (!reach[parts][n]) return false;
+  if (out) {
+    out->assign(parts, 0);
+    int i = n;
+    for (int j = parts; j >= 1; --j) {
+      int k = i - minCount;
+      while (!(reach[j - 1][k] && S[i] - S[k] <= B)) --k; // exists by construction
+      (*out)[j - 1] = i - k;
+      i = k;
+    }
+  }
+  return true;
+}
+
+bool isPeriodic(const GridSpec &s, int d) {
+  return d == 1 ? s.sideY == SideKind::Periodic : d == 2 ? s.sideZ == SideKind::Periodic : false;
+}
+
+} // namespace
+
+std::vector<PetscInt> splitContiguous(const std::vector<double> &w, int parts, int minCount) {
+  const int n = (int)w.size();
+  if (parts < 1 || minCount < 1 || (long)parts * minCount > n)
+    throw std::invalid_argument("cannot split " + std::to_string(n) + " cells into " + std::to_string(parts) +
+                                " pieces of at least " + std::to_string(minCount));
+  for (double v : w)
+    if (!(v >= 0) || !std::isfinite(v)) throw std::invalid_argument("split weights must be finite and >= 0");
+  std::vector<double> S(n + 1, 0.0);
+  for (int i = 0; i < n; ++i) S[i + 1] = S[i] + w[i];
+  // Bottleneck bounds: the heaviest entry and the mean piece below, the total above.
+  double lo = S[n] / parts, hi = S[n];
+  for (double v : w) lo = std::max(lo, v);
+  if (feasible(S, parts, minCount, lo, nullptr)) hi = lo;
+  else
+    for (int it = 0; it < 200 && hi - lo > 1e-14 * hi; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (feasible(S, parts, minCount, mid, nullptr)) hi = mid;
+      else lo = mid;
+    }
+  std::vector<PetscInt> out;
+  if (!feasible(S, parts, minCount, hi, &out)) throw std::logic_error("splitContiguous: no feasible split");
+  return out;
+}
+
+Int3 dmdaProcs(MPI_Comm comm, const GridSpec &spec) {
+  const Decomposition d = Decomposition::balanced(comm, spec.length, {false, isPeriodic(spec, 1), isPeriodic(spec, 2)},
+                                                  spec.cells, spec.procs);
+  return d.procs();
+}
+
+std::array<std::vector<long>, 3> slabCounts(MPI_Comm comm, const GridSpec &spec, const double *x, int n) {
+  std::array<std::vector<long>, 3> c;
+  for (int d = 0; d < 3; ++d) c[d].assign(spec.cells[d], 0);
+  for (int p = 0; p < n; ++p)
+    for (int d = 0; d < 3; ++d) {
+      const double L = spec.length[d];
+      double y = x[3 * p + d];
+      if (isPeriodic(spec, d)) y -= L * std::floor(y / L);
+      const int i = std::min(spec.cells[d] - 1, std::max(0, (int)std::floor(y / L * spec.cells[d])));
+      ++c[d][i];
+    }
+  for (int d = 0; d < 3; ++d)
+    MPI_Allreduce(MPI_IN_PLACE, c[d].data(), (int)c[d].size(), MPI_LONG, MPI_SUM, comm);
+  return c;
+}
+
+GridSpec weightedOwnership(MPI_Comm comm, const GridSpec &spec, const double *x, int n, const PartitionCost &cost) {
+  if (!(cost.cell > 0) || !(cost.particle >= 0)) throw std::invalid_argument("partition costs must be cell > 0, particle >= 0");
+  GridSpec out = spec;
+  const Int3 procs = dmdaProcs(comm, spec);
+  const auto counts = slabCounts(comm, spec, x, n);
+  for (int d = 0; d < 3; ++d) {
+    const double slabCells = (double)spec.cells[0] * spec.cells[1] * spec.cells[2] / spec.cells[d];
+    std::vector<double> w(spec.cells[d]);
+    for (int i = 0; i < spec.cells[d]; ++i) w[i] = cost.cell * slabCells + cost.particle * (double)counts[d][i];
+    out.ownership[d] = splitContiguous(w, procs[d], cost.minCells);
+    out.procs[d] = procs[d];
+  }
+  return out;
+}
+
+RankLoad rankLoad(MPI_Comm comm, long localCells, long localParticles, const PartitionCost &cost) {
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  long mx[2] = {localCells, localParticles}, sm[2] = {localCells, localParticles};
+  MPI_Allreduce(MPI_IN_PLACE, mx, 2, MPI_LONG, MPI_MAX, comm);
+  MPI_Allreduce(MPI_IN_PLACE, sm, 2, MPI_LONG, MPI_SUM, comm);
+  double work = cost.cell * localCells + cost.particle * localParticles, wmax = work, wsum = work;
+  MPI_Allreduce(MPI_IN_PLACE, &wmax, 1, MPI_DOUBLE, MPI_MAX, comm);
+  MPI_Allreduce(MPI_IN_PLACE, &wsum, 1, MPI_DOUBLE, MPI_SUM, comm);
+  RankLoad r;
+  r.cellsMax = mx[0];
+  r.particlesMax = mx[1];
+  r.cellsMean = (double)sm[0] / size;
+  r.particlesMean = (double)sm[1] / size;
+  r.workMax = wmax;
+  r.workMean = wsum / size;
+  return r;
+}
+
+} // namespace mesh
