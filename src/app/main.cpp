@@ -2,6 +2,7 @@
 //   mpirun -n 2 fibreperm -options_file input/<scene>.opts [-option value ...]
 // Reads the PETSc options database, builds the scene and only its active
 // effects, refuses any option it did not read, runs, writes DIR/summary.json.
+#include "app/AccuracyPreset.h"
 #include "app/Scene.h"
 #include <cstdio>
 #include <cstring>
@@ -17,6 +18,7 @@ static void printAllOptions() {
   OptionReader opt(true);
   opt.group("Run");
   opt.text("-scene", "permeability", "experiment template");
+  readAccuracyOption(opt);
   opt.list("-effects", "effects to add to the scene's defaults (comma separated)");
   opt.list("-effects_off", "effects to remove (comma separated)");
   opt.text("-output_dir", "output/<scene>", "where summary.json, history.csv and fields go");
@@ -61,6 +63,15 @@ int main(int argc, char **argv) {
       std::vector<std::string> names;
       for (auto &e : sceneCatalog()) names.push_back(e.name);
       const std::string sceneName = opt.text("-scene", "permeability", "experiment template", names);
+      // The preset writes its values before anything reads them; given options are kept.
+      const PresetOutcome preset = applyAccuracyPreset(sceneName, readAccuracyOption(opt));
+      if (preset.preset != "none" && !rank) {
+        std::string a, k;
+        for (auto &[n, v] : preset.applied) a += (a.empty() ? "" : " ") + n + " " + v;
+        for (auto &n : preset.kept) k += (k.empty() ? "" : " ") + n;
+        std::printf("fibreperm: -accuracy %s applied: %s%s%s\n", preset.preset.c_str(), a.empty() ? "(nothing)" : a.c_str(),
+                    k.empty() ? "" : "; kept as given: ", k.c_str());
+      }
       auto scene = makeScene(sceneName);
       EffectSet effects(scene->defaultEffects(), opt.list("-effects", "effects to add"),
                         opt.list("-effects_off", "effects to remove"));
@@ -79,6 +90,11 @@ int main(int argc, char **argv) {
       rejectUnusedOptions();
       Json summary;
       summary.set("scene", sceneName).set("effects", effects.list()).set("ranks", size).set("grid", g);
+      {
+        std::vector<std::string> applied;
+        for (auto &[n, v] : preset.applied) applied.push_back(n + " " + v);
+        summary.set("accuracy", preset.preset).set("accuracy_applied", applied);
+      }
       std::string failure;
       const bool ok = scene->run(ctx, summary, failure);
       if (!ok) {

@@ -1,0 +1,137 @@
+#include "app/AccuracyPreset.h"
+#include "app/Scene.h"
+#include <petscsys.h>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+
+namespace app {
+
+const std::vector<std::string> &accuracyChoices() {
+  static const std::vector<std::string> c = {"none", "fast", "balanced", "accurate"};
+  return c;
+}
+
+std::string readAccuracyOption(OptionReader &opt) {
+  return opt.text("-accuracy", "none",
+                  "preset of accuracy knobs from the measured Pareto front, see docs/accuracy.md; explicit options "
+                  "override it; none: the scene's defaults",
+                  accuracyChoices());
+}
+
+using Values = std::vector<std::pair<std::string, std::string>>;
+
+namespace {
+
+// A preset's grid rule: every fluid cell at least k fibre spacings a = d sqrt(pi / (4 (1 - n)))
+// wide (the study: with smaller cells the Di Felice drag sees an unaveraged porosity and K
+// falls without converging; cells of >= 2 spacings reach the closed-form uniform bed).
+// x: alignT puts the bundle faces on cell faces (h_x = T/m); dirs: which of x, y, z it sets.
+struct GridRule {
+  double k = 0;
+  bool alignT = false;
+  bool dirs[3] = {false, false, false};
+};
+
+struct Preset {
+  GridRule grid;
+  Values values;
+};
+
+Preset presetFor(const std::string &scene, const std::string &preset) {
+  if (scene == "permeability") {
+    if (preset == "fast") return {{5.0, true, {true, true, true}}, {{"-flow_picard_rtol", "1e-3"}}};
+    if (preset == "balanced") return {{2.5, true, {true, true, true}}, {{"-flow_picard_rtol", "1e-6"}}};
+    if (preset == "accurate")
+      return {{2.5, true, {true, true, true}}, {{"-flow_picard_rtol", "1e-10"}, {"-flow_linear_rtol", "1e-10"}}};
+  }
+  if (scene == "bending") {
+    if (preset == "fast")
+      return {{5.0, false, {true, true, false}},
+              {{"-couple_interval", "8000"}, {"-couple_voidfraction", "divided"}, {"-dem_dt_safety", "0.4"}}};
+    if (preset == "balanced")
+      return {{2.5, false, {true, true, false}}, {{"-couple_interval", "4000"}, {"-dem_dt_safety", "0.2"}}};
+    if (preset == "accurate")
+      return {{2.5, false, {true, true, false}}, {{"-couple_interval", "1000"}, {"-dem_dt_safety", "0.1"}}};
+  }
+  return {};
+}
+
+// A real option: the database's value, else the scene's declared default.
+std::string sceneDefault(const std::string &scene, const char *name) {
+  OptionReader help(true);
+  makeScene(scene)->readOptions(help);
+  for (auto &o : help.catalog())
+    if (o.name == name) return o.defaultText;
+  return "";
+}
+
+double realValue(const std::string &scene, const char *name) {
+  PetscReal v = 0;
+  PetscBool set = PETSC_FALSE;
+  PetscOptionsGetReal(nullptr, nullptr, name, &v, &set);
+  if (set) return v;
+  return std::stod(sceneDefault(scene, name));
+}
+
+std::array<double, 3> domainValue(const std::string &scene) {
+  PetscReal v[3];
+  PetscInt n = 3;
+  PetscBool set = PETSC_FALSE;
+  PetscOptionsGetRealArray(nullptr, nullptr, "-domain_size", v, &n, &set);
+  if (set && n == 3) return {v[0], v[1], v[2]};
+  std::array<double, 3> d{};
+  std::string t = sceneDefault(scene, "-domain_size");
+  std::sscanf(t.c_str(), "%lf,%lf,%lf", &d[0], &d[1], &d[2]);
+  return d;
+}
+
+} // namespace
+
+std::vector<std::pair<std::string, std::string>> accuracyPresetValues(const std::string &scene,
+                                                                      const std::string &preset) {
+  if (preset == "none") return {};
+  Preset p = presetFor(scene, preset);
+  Values out;
+  if (p.grid.k > 0) {
+    // Bad values of these options are reported by the scene itself; the rule only needs them positive.
+    const double d = realValue(scene, "-fibre_diameter"), n = realValue(scene, "-fibre_porosity");
+    const std::array<double, 3> L = domainValue(scene);
+    if (d > 0 && n > 0 && n < 1 && L[0] > 0 && L[1] > 0 && L[2] > 0) {
+      const double a = d * std::sqrt(M_PI / (4.0 * (1.0 - n))), hmin = p.grid.k * a;
+      static const char *names[3] = {"-da_grid_x", "-da_grid_y", "-da_grid_z"};
+      for (int i = 0; i < 3; ++i) {
+        if (!p.grid.dirs[i]) continue;
+        double h = hmin;
+        if (i == 0 && p.grid.alignT) {
+          const double T = realValue(scene, "-bundle_thickness");
+          if (T > 0) h = T / std::max(1.0, std::floor(T / hmin));
+        }
+        const long cells = std::max(1L, (long)std::floor(L[i] / h + 1e-9));
+        out.emplace_back(names[i], std::to_string(cells));
+      }
+    }
+  }
+  for (auto &v : p.values) out.push_back(v);
+  return out;
+}
+
+PresetOutcome applyAccuracyPreset(const std::string &scene, const std::string &preset) {
+  PresetOutcome out;
+  out.preset = preset;
+  for (auto &[name, value] : accuracyPresetValues(scene, preset)) {
+    PetscBool has = PETSC_FALSE;
+    PetscOptionsHasName(nullptr, nullptr, name.c_str(), &has);
+    if (has) {
+      out.kept.push_back(name);
+      continue;
+    }
+    if (PetscOptionsSetValue(nullptr, name.c_str(), value.c_str()))
+      throw InputError("-accuracy " + preset + ": could not set " + name);
+    out.applied.emplace_back(name, value);
+  }
+  return out;
+}
+
+} // namespace app
