@@ -1,7 +1,7 @@
 """Helpers of jobs/accuracy_study.py: the cases and knobs, one timed run, the
 reference (additive knob-converged value, Richardson where the order is known),
 the tables, the CSV and the Pareto plot. No matplotlib needed except for the plot."""
-import csv, json, math, os, re, shutil, subprocess, tempfile
+import csv, json, math, os, re, resource, shutil, subprocess, tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LOCK = "/tmp/fibreperm-timing.lock"
@@ -63,11 +63,14 @@ PERMEABILITY = dict(
         dict(name="flow_convection", base="true", order=None, ref="true", values=[
             ("false", {"-flow_convection": "false"}, None), ("true", {"-flow_convection": "true"}, None)]),
     ],
-    all_fine={"-da_grid_x": "288", "-da_grid_y": "16", "-da_grid_z": "16", "-flow_picard_rtol": "1e-10",
+    # every knob at its converged value in one run: the homogenised grid, tight tolerances
+    all_fine={"-da_grid_x": "48", "-da_grid_y": "1", "-da_grid_z": "1", "-flow_picard_rtol": "1e-10",
               "-flow_linear_rtol": "1e-10", "-flow_picard_linear_rtol": "1e-4"},
-    # published value for the square array at the achieved porosity 0.648 (Sangani & Acrivos
-    # 1982, interpolated in log K between n = 0.6 and 0.7 from ../shared/reference); docs only
-    published=None,
+    # Q_ref: the closed form of a uniform bed of the same spheres at the bundle's achieved
+    # porosity (Di Felice, K = mu n^2/(N c(U/n)), through the fluid solver as -bundle_model
+    # homogeneous, which couple_uniform_bed checks against the closed form to 1e-13)
+    reference={"-bundle_model": "homogeneous", "-fibre_porosity": "0.648141622798", "-da_grid_x": "48",
+               "-flow_picard_rtol": "1e-10", "-flow_linear_rtol": "1e-12"},
 )
 
 # The reduced bending case: input/bending.opts with fibres of half the length
@@ -105,9 +108,22 @@ BENDING = dict(
              values=_tol("-flow_linear_rtol", ["1e-3", "1e-4", "1e-6", "1e-8", "1e-10"])),
         dict(name="flow_picard_rtol", base="1e-8", order=None,
              values=_tol("-flow_picard_rtol", ["1e-3", "1e-4", "1e-6", "1e-8", "1e-10"])),
+        # the same two time knobs on the homogenised grid (10 x 1 x 8), where the void fraction
+        # is cheap and the cost balance differs; not part of Q_ref (additive=False)
+        dict(name="couple_interval @10x1", base=None, order=1, additive=False, values=[
+            (str(n), {"-couple_interval": str(n), "-da_grid_x": "10", "-da_grid_y": "1"}, n * 2.5e-8)
+            for n in [40000, 20000, 8000, 4000, 2000, 1000, 500, 250]]),
+        dict(name="dem_dt / critical @10x1", base=None, order=2, additive=False, values=[
+            (f"{dt / 1.46059348668e-07:.3g}", {"-dem_dt": f"{dt:.4g}", "-couple_interval": str(n), "-da_grid_x": "10",
+                                              "-da_grid_y": "1"}, dt)
+            for dt, n in [(1.25e-7, 400), (1e-7, 500), (5e-8, 1000), (2.5e-8, 2000), (1.25e-8, 4000)]]),
     ],
-    all_fine={"-da_grid_x": "40", "-da_grid_y": "8", "-da_grid_z": "16", "-dem_dt": "1.25e-8",
+    all_fine={"-da_grid_x": "10", "-da_grid_y": "1", "-da_grid_z": "16", "-dem_dt": "1.25e-8",
               "-couple_interval": "1000", "-flow_linear_rtol": "1e-10", "-flow_picard_rtol": "1e-10"},
+    # Q_ref = the all-finest run + (Q_k* - Q_k(its value)) for the knobs whose sweeps give
+    # the remaining error at that run's settings (fluid step 1.25e-5 s = 500 x 2.5e-8 s)
+    correct_all_fine=[("couple_interval @10x1", "500"), ("dem_dt / critical @10x1", "0.0856"),
+                      ("grid_z (L/h_z)", "16")],
 )
 
 SCENES = {"permeability": PERMEABILITY, "bending": BENDING}
@@ -149,9 +165,6 @@ def merged(case, opts, keep_grid=True):
     d = dict(case["case"])
     if keep_grid:
         d.update(case["knob_base"])
-    if not keep_grid:
-        for g in GRID:
-            d.pop(g, None)
     for k, v in opts.items():
         if v is None:
             d.pop(k, None)
@@ -188,9 +201,12 @@ def run(exe, ranks, case, opts, repeat=1, keep_grid=True, extra=()):
         inner = "cat /proc/loadavg > {0}; {1}; rc=$?; cat /proc/loadavg >> {0}; exit $rc".format(
             loadf, " ".join("'" + c + "'" for c in cmd))
         t0 = __import__("time").time()
+        ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         p = subprocess.run(["flock", LOCK, "bash", "-c", inner], env=env, capture_output=True, text=True)
+        ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
         ext = __import__("time").time() - t0
         r = dict(argv=" ".join(argv), rc=p.returncode, external_s=ext,
+                 cpu_s=(ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime),
                  load=" | ".join(l.split(" ")[0] for l in open(loadf).read().split("\n") if l.strip())
                  if os.path.exists(loadf) else "")
         sp = os.path.join(out, "summary.json")
@@ -277,13 +293,13 @@ def report(results, root):
         case = SCENES[scene]
         base_key = None
         # base: the point whose options equal the knob base values exactly
-        basepts = [p for p in pts if p.get("ok") and p.get("knob") not in ("preset", "all_fine")
-                   and p["value"] == next(k["base"] for k in case["knobs"] if k["name"] == p["knob"])]
+        basepts = [p for p in pts if p.get("ok") and any(k["name"] == p["knob"] and k["base"] == p["value"]
+                                                         for k in case["knobs"])]
         if not basepts:
             lines.append(f"{scene}: no base point")
             continue
         qbase = basepts[0]["Q"]
-        qref, parts = qbase, []
+        qadd, parts = qbase, []
         conv = {}
         for knob in case["knobs"]:
             kp = [p for p in pts if p.get("knob") == knob["name"]]
@@ -292,25 +308,41 @@ def report(results, root):
             except (KeyError, IndexError):
                 continue
             conv[knob["name"]] = qk
-            qref += qk - qbase
-            parts.append((knob["name"], qk, how, pobs))
-        lines.append(f"\n### {scene}: base {case['unit']} = {qbase:.6e}; reference Q_ref = {qref:.6e}")
-        lines.append("\n| knob | converged value | how | observed order |\n|---|---|---|---|")
-        for n, qk, how, pobs in parts:
-            lines.append(f"| {n} | {qk:.6e} | {how} | {'' if pobs is None else f'{pobs:.2f}'} |")
+            if knob.get("additive", True):
+                qadd += qk - qbase
+            parts.append((knob["name"], qk, how, pobs, knob.get("additive", True)))
+        refp = [p for p in pts if p.get("knob") == "reference" and p.get("ok")]
+        allf = [p for p in pts if p.get("knob") == "all_fine" and p.get("ok")]
+        how_ref = "reference run" if refp else "additive"
+        qref = refp[0]["Q"] if refp else qadd
+        if case.get("correct_all_fine") and allf:
+            qref = allf[0]["Q"]
+            for kn, lab in case["correct_all_fine"]:
+                qk = conv[kn]
+                ql = [p for p in pts if p.get("knob") == kn and p["value"] == lab][0]["Q"]
+                qref += qk - ql
+                lines.append(f"correction {kn} at {lab}: {qk - ql:+.3e}")
+            how_ref = "all-finest run + Richardson corrections"
+        lines.append(f"\n### {scene}: base {case['unit']} = {qbase:.6e}; Q_ref = {qref:.6e} "
+                     f"({how_ref}); additive estimate {qadd:.6e} "
+                     f"({(qadd / qref - 1):+.2e}); all-finest run "
+                     + (f"{allf[0]['Q']:.6e} ({(allf[0]['Q'] / qref - 1):+.2e})" if allf else "-"))
+        lines.append("\n| knob | converged value | how | observed order | in Q_ref |\n|---|---|---|---|---|")
+        for n, qk, how, pobs, add in parts:
+            lines.append(f"| {n} | {qk:.6e} | {how} | {'' if pobs is None else f'{pobs:.2f}'} | {'yes' if add else 'no'} |")
         rows = []
         for p in pts:
             if not p.get("ok"):
-                rows.append(dict(knob=p["knob"], value=p["value"], wall_s=p.get("wall_s"), Q=None, err=None,
+                rows.append(dict(knob=p["knob"], value=p["value"], wall_s=p.get("wall_s"), cpu_s=p.get("cpu_s"), Q=None, err=None,
                                  err_knob=None, stages=p.get("error_line", ""), load=p.get("load", ""),
                                  options=p.get("options", "")))
                 continue
             e = abs(p["Q"] - qref) / abs(qref)
             ek = abs(p["Q"] - conv[p["knob"]]) / abs(conv[p["knob"]]) if p["knob"] in conv else None
-            rows.append(dict(knob=p["knob"], value=p["value"], wall_s=p["wall_s"], Q=p["Q"], err=e, err_knob=ek,
+            rows.append(dict(knob=p["knob"], value=p["value"], wall_s=p["wall_s"], cpu_s=p.get("cpu_s"), Q=p["Q"], err=e, err_knob=ek,
                              stages=stage_text(p.get("stages", {})), load=p.get("load", ""),
                              options=p.get("options", "")))
-        ok = [r for r in rows if r["Q"] is not None]
+        ok = [r for r in rows if r["Q"] is not None and r["knob"] != "reference"]
         front = set(id(ok[i]) for i in pareto(ok))
         for r in rows:
             r["pareto"] = id(r) in front
@@ -324,7 +356,7 @@ def report(results, root):
             lines.append(f"| {r['knob']} | {r['value']} | {r['wall_s']:.2f} | {r['stages']} | {r['Q']:.6e} | {ek} | "
                          f"{r['err']:.2e} | {'*' if r['pareto'] else ''} | {r['load']} |")
         with open(os.path.join(root, "docs", f"accuracy_{scene}.csv"), "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=["knob", "value", "wall_s", "Q", "err", "err_knob", "pareto", "stages",
+            w = csv.DictWriter(f, fieldnames=["knob", "value", "wall_s", "cpu_s", "Q", "err", "err_knob", "pareto", "stages",
                                               "load", "options"])
             w.writeheader()
             w.writerows(rows)
@@ -362,7 +394,7 @@ def report(results, root):
         ax.set_xscale("log"); ax.set_yscale("log")
         ax.set_xlabel("wall time s (2 ranks, 2-core shared machine)")
         ax.set_ylabel(f"relative error of {unit} vs reference")
-        ax.set_title(f"{scene} (reference {qref:.4g})")
+        ax.set_title(f"{scene}{' (reduced case)' if scene == 'bending' else ''}: error vs reference {qref:.4g}")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()

@@ -42,6 +42,7 @@ ap.add_argument("--fresh", action="store_true", help="ignore cached points")
 ap.add_argument("--only-report", action="store_true", help="no runs; report from the cache")
 ap.add_argument("--presets", action="store_true", help="also run the three -accuracy presets")
 ap.add_argument("--all-fine", action="store_true", help="also run every knob at its finest value")
+ap.add_argument("--retime", default="", help="rerun the cached points of knobs whose name contains this")
 ap.add_argument("--repeat", type=int, default=2, help="timing repeats of the permeability points (min taken)")
 a = ap.parse_args()
 
@@ -53,10 +54,12 @@ def point(scene, knob, value, opts, repeat=1, keep_grid=True):
     case = L.SCENES[scene]
     d = L.merged(case, opts, keep_grid)
     key = f"{scene}|{'grid-from-preset' if not keep_grid else ''}|" + " ".join(f"{k} {v}" for k, v in sorted(d.items()))
-    if key not in cache or cache[key].get("ok") is None:
+    retime = bool(a.retime) and a.retime in knob and not cache.get(key, {}).get("retimed")
+    if key not in cache or cache[key].get("ok") is None or retime:
         if a.only_report:
             return None
         cache[key] = L.run(a.exe, a.ranks, case, opts, repeat=repeat, keep_grid=keep_grid)
+        cache[key]["retimed"] = retime
         os.makedirs(os.path.dirname(a.cache), exist_ok=True)
         json.dump(cache, open(a.cache, "w"), indent=1)
         fresh = True
@@ -87,6 +90,10 @@ for scene in a.scenes.split(","):
             r = point(scene, "preset", preset, {"-accuracy": preset}, repeat=rep, keep_grid=False)
             if r:
                 pts.append(r)
+    if case.get("reference"):
+        r = point(scene, "reference", "closed form", case["reference"], repeat=1)
+        if r:
+            pts.append(r)
     if a.all_fine:
         r = point(scene, "all_fine", "all finest", case["all_fine"], repeat=1)
         if r:

@@ -47,13 +47,13 @@ Preset presetFor(const std::string &scene, const std::string &preset) {
       return {{2.5, true, {true, true, true}}, {{"-flow_picard_rtol", "1e-10"}, {"-flow_linear_rtol", "1e-10"}}};
   }
   if (scene == "bending") {
-    if (preset == "fast")
-      return {{5.0, false, {true, true, false}},
-              {{"-couple_interval", "8000"}, {"-couple_voidfraction", "divided"}, {"-dem_dt_safety", "0.4"}}};
-    if (preset == "balanced")
-      return {{2.5, false, {true, true, false}}, {{"-couple_interval", "4000"}, {"-dem_dt_safety", "0.2"}}};
-    if (preset == "accurate")
-      return {{2.5, false, {true, true, false}}, {{"-couple_interval", "1000"}, {"-dem_dt_safety", "0.1"}}};
+    // The grid is the same for all three (at >= 1.6 spacings per cell the void fraction is
+    // cheap and the DEM dominates); they differ in the DEM step and the fluid step
+    // (-couple_interval DEM steps: 2.3e-4, 5.8e-5, 1.2e-5 s for the fibres of input/bending.opts).
+    const GridRule g{1.6, false, {true, true, false}};
+    if (preset == "fast") return {g, {{"-dem_dt_safety", "0.8"}, {"-couple_interval", "2000"}}};
+    if (preset == "balanced") return {g, {{"-dem_dt_safety", "0.4"}, {"-couple_interval", "1000"}}};
+    if (preset == "accurate") return {g, {{"-dem_dt_safety", "0.4"}, {"-couple_interval", "200"}}};
   }
   return {};
 }
