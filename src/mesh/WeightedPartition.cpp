@@ -74,12 +74,6 @@ std::vector<PetscInt> splitContiguous(const std::vector<double> &w, int parts, i
   return out;
 }
 
-Int3 dmdaProcs(MPI_Comm comm, const GridSpec &spec) {
-  const Decomposition d = Decomposition::balanced(comm, spec.length, {false, isPeriodic(spec, 1), isPeriodic(spec, 2)},
-                                                  spec.cells, spec.procs);
-  return d.procs();
-}
-
 std::array<std::vector<long>, 3> slabCounts(MPI_Comm comm, const GridSpec &spec, const double *x, int n) {
   std::array<std::vector<long>, 3> c;
   for (int d = 0; d < 3; ++d) c[d].assign(spec.cells[d], 0);
@@ -98,15 +92,74 @@ std::array<std::vector<long>, 3> slabCounts(MPI_Comm comm, const GridSpec &spec,
 
 GridSpec weightedOwnership(MPI_Comm comm, const GridSpec &spec, const double *x, int n, const PartitionCost &cost) {
   if (!(cost.cell > 0) || !(cost.particle >= 0)) throw std::invalid_argument("partition costs must be cell > 0, particle >= 0");
-  GridSpec out = spec;
-  const Int3 procs = dmdaProcs(comm, spec);
+  int size = 1;
+  MPI_Comm_size(comm, &size);
   const auto counts = slabCounts(comm, spec, x, n);
+  long total = 0;
+  for (long c : counts[0]) total += c;
+  std::array<std::vector<double>, 3> w;
   for (int d = 0; d < 3; ++d) {
     const double slabCells = (double)spec.cells[0] * spec.cells[1] * spec.cells[2] / spec.cells[d];
-    std::vector<double> w(spec.cells[d]);
-    for (int i = 0; i < spec.cells[d]; ++i) w[i] = cost.cell * slabCells + cost.particle * (double)counts[d][i];
-    out.ownership[d] = splitContiguous(w, procs[d], cost.minCells);
-    out.procs[d] = procs[d];
+    w[d].resize(spec.cells[d]);
+    for (int i = 0; i < spec.cells[d]; ++i) w[d][i] = cost.cell * slabCells + cost.particle * (double)counts[d][i];
+  }
+  // Rank grids: every px*py*pz = size that fits (directions given in spec.procs are kept).
+  // Each is scored by its largest block work, estimated with particles spread as the
+  // product of the three slab profiles (exact for a bundle uniform along y and z), and
+  // by its cut faces; the most even wins, and among grids within 2 % of it the fewest cut faces.
+  struct Cand {
+    Int3 p;
+    std::array<std::vector<PetscInt>, 3> own;
+    double work = 0;
+    double cut = 0;
+  };
+  std::vector<Cand> cands;
+  for (int px = 1; px <= size; ++px) {
+    if (size % px) continue;
+    for (int py = 1; py <= size / px; ++py) {
+      if ((size / px) % py) continue;
+      const Int3 p{px, py, size / (px * py)};
+      bool ok = true;
+      for (int d = 0; d < 3; ++d) {
+        if (spec.procs[d] > 0 && spec.procs[d] != p[d]) ok = false;
+        if ((long)p[d] * cost.minCells > spec.cells[d]) ok = false;
+      }
+      if (!ok) continue;
+      Cand c;
+      c.p = p;
+      std::array<std::vector<double>, 3> frac, cells;
+      for (int d = 0; d < 3; ++d) {
+        c.own[d] = splitContiguous(w[d], p[d], cost.minCells);
+        int pos = 0;
+        for (PetscInt k : c.own[d]) {
+          long pc = 0;
+          for (int i = pos; i < pos + (int)k; ++i) pc += counts[d][i];
+          frac[d].push_back(total > 0 ? (double)pc / total : 0.0);
+          cells[d].push_back((double)k);
+          pos += (int)k;
+        }
+        const int cuts = p[d] - 1 + (isPeriodic(spec, d) && p[d] > 1 ? 1 : 0);
+        c.cut += (double)cuts * spec.cells[0] * spec.cells[1] * spec.cells[2] / spec.cells[d];
+      }
+      for (int i = 0; i < p[0]; ++i)
+        for (int j = 0; j < p[1]; ++j)
+          for (int k = 0; k < p[2]; ++k)
+            c.work = std::max(c.work, cost.cell * cells[0][i] * cells[1][j] * cells[2][k] +
+                                          cost.particle * (double)total * frac[0][i] * frac[1][j] * frac[2][k]);
+      cands.push_back(std::move(c));
+    }
+  }
+  if (cands.empty())
+    throw std::invalid_argument("no rank grid of " + std::to_string(size) + " ranks fits the cells (-da_processors_*?)");
+  double best = 1e300;
+  for (const auto &c : cands) best = std::min(best, c.work);
+  const Cand *pick = nullptr;
+  for (const auto &c : cands)
+    if (c.work <= best * 1.02 && (!pick || c.cut < pick->cut)) pick = &c;
+  GridSpec out = spec;
+  for (int d = 0; d < 3; ++d) {
+    out.procs[d] = pick->p[d];
+    out.ownership[d] = pick->own[d];
   }
   return out;
 }

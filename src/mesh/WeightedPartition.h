@@ -29,14 +29,14 @@ struct PartitionCost {
 // Throws std::invalid_argument if w.size() < parts * minCount.
 std::vector<PetscInt> splitContiguous(const std::vector<double> &w, int parts, int minCount = 1);
 
-// The rank grid PETSc's DMDA would choose for `spec` on `comm` (honours spec.procs).
-Int3 dmdaProcs(MPI_Comm comm, const GridSpec &spec);
-
 // Per-direction particle counts per cell slab, summed over `comm`.
 // x holds n points (3 per point), each counted once over all ranks.
 std::array<std::vector<long>, 3> slabCounts(MPI_Comm comm, const GridSpec &spec, const double *x, int n);
 
-// `spec` with ownership set from the cost model (procs from spec.procs or PETSc's choice).
+// `spec` with procs and ownership set from the cost model. The rank grid is chosen too
+// (directions fixed in spec.procs are kept): among all px*py*pz = ranks, the one whose
+// largest block work is least (within 2 %: the fewest cut faces), each direction cut by
+// splitContiguous of its slab weights. Collective; every rank returns the same spec.
 GridSpec weightedOwnership(MPI_Comm comm, const GridSpec &spec, const double *x, int n, const PartitionCost &cost);
 
 // Work per rank of a decomposition: owned cells and owned particles, max and mean

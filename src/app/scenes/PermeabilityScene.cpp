@@ -119,13 +119,16 @@ public:
     MPI_Allreduce(MPI_IN_PLACE, &t[1], 1, MPI_DOUBLE, MPI_SUM, ctx.comm);
     const double tMean = t[1] / ctx.ranks;
     const mesh::Decomposition &dec = grid_->decomposition();
-    std::vector<int> own;
-    for (size_t p = 0; p + 1 < dec.cuts(0).size(); ++p)
-      own.push_back((int)std::llround((dec.cuts(0)[p + 1] - dec.cuts(0)[p]) / grid_->h(0)));
+    std::vector<int> own[3];
+    for (int d = 0; d < 3; ++d)
+      for (size_t p = 0; p + 1 < dec.cuts(d).size(); ++p)
+        own[d].push_back((int)std::llround((dec.cuts(d)[p + 1] - dec.cuts(d)[p]) / grid_->h(d)));
     s.set("balance", bundle_.balance)
         .set("balance_particle_weight", bundle_.balanceParticleWeight)
         .set("procs", std::vector<int>{dec.procs()[0], dec.procs()[1], dec.procs()[2]})
-        .set("ownership_x", own)
+        .set("ownership_x", own[0])
+        .set("ownership_y", own[1])
+        .set("ownership_z", own[2])
         .set("cells_per_rank_max", (int)load.cellsMax)
         .set("cells_per_rank_mean", load.cellsMean)
         .set("particles_per_rank_max", (int)load.particlesMax)
