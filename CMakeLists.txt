@@ -23,13 +23,14 @@ target_compile_options(fibreperm_deps INTERFACE -Wall -Wextra -Wno-unused-parame
 
 include(cmake/FibrepermTesting.cmake)
 
-# Dependencies run one way: mesh <- fvm, mesh <- dem, (fvm, dem) <- couple <- app.
+# Dependencies run one way: mesh <- fvm, mesh <- dem, (fvm, dem) <- couple, io <- app.
 add_subdirectory(src/mesh)
 add_subdirectory(src/fvm)
 add_subdirectory(src/dem)
 if(EXISTS ${CMAKE_SOURCE_DIR}/src/couple/CMakeLists.txt)
   add_subdirectory(src/couple)
 endif()
+add_subdirectory(src/io)
 add_subdirectory(src/app)
 
 enable_testing()

@@ -2,7 +2,7 @@ add_library(fibreperm_app AccuracyPreset.cpp Options.cpp Effects.cpp Output.cpp 
             scenes/ZoneFlow.cpp scenes/PorousSlabScene.cpp scenes/PermeabilityScene.cpp
             DemOptions.cpp BundleOptions.cpp scenes/TensionScene.cpp scenes/CantileverScene.cpp
             scenes/BendingScene.cpp)
-target_link_libraries(fibreperm_app PUBLIC fibreperm_couple)
+target_link_libraries(fibreperm_app PUBLIC fibreperm_couple fibreperm_io)
 add_executable(fibreperm main.cpp)
 target_link_libraries(fibreperm PRIVATE fibreperm_app)
 set_target_properties(fibreperm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

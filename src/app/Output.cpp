@@ -2,6 +2,7 @@
 #include "app/Options.h"
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <petscviewerhdf5.h>
 #include <sstream>
 #include <sys/stat.h>
@@ -92,13 +93,32 @@ void OutputDir::writeSummary(const Json &j) const {
   std::rename(tmp.c_str(), file("summary.json").c_str());
 }
 
-History::History(MPI_Comm comm, const std::string &path, const std::vector<std::string> &cols) : ncol_(cols.size()) {
-  if (rankOf(comm) != 0) return;
-  f_ = std::fopen(path.c_str(), "w");
-  if (!f_) throw std::runtime_error("cannot write " + path);
-  for (size_t i = 0; i < cols.size(); ++i) std::fprintf(f_, "%s%s", i ? "," : "", cols[i].c_str());
-  std::fprintf(f_, "\n");
-  std::fflush(f_);
+History::History(MPI_Comm comm, const std::string &path, const std::vector<std::string> &cols, double keepUntil)
+    : ncol_(cols.size()) {
+  std::string header;
+  for (size_t i = 0; i < cols.size(); ++i) header += (i ? "," : "") + cols[i];
+  int kept = 0;
+  if (rankOf(comm) == 0) {
+    std::vector<std::string> rows;
+    if (keepUntil >= 0) {
+      // Rows up to the restart time; rows a crashed run wrote after it are dropped.
+      if (FILE *old = std::fopen(path.c_str(), "r")) {
+        char line[4096];
+        bool same = std::fgets(line, sizeof line, old) && std::string(line) == header + "\n";
+        while (same && std::fgets(line, sizeof line, old))
+          if (std::strtod(line, nullptr) <= keepUntil * (1 + 1e-9) + 1e-300) rows.push_back(line); // rows carry 10 digits
+        std::fclose(old);
+        kept = same ? 1 : 0;
+      }
+    }
+    f_ = std::fopen(path.c_str(), "w");
+    if (!f_) throw std::runtime_error("cannot write " + path);
+    std::fprintf(f_, "%s\n", header.c_str());
+    for (const auto &r : rows) std::fputs(r.c_str(), f_);
+    std::fflush(f_);
+  }
+  MPI_Bcast(&kept, 1, MPI_INT, 0, comm);
+  continued_ = kept != 0;
 }
 History::~History() {
   if (f_) std::fclose(f_);

@@ -42,13 +42,19 @@ private:
 
 class History {
 public:
-  History(MPI_Comm comm, const std::string &path, const std::vector<std::string> &columns);
+  // A new file with a header row; with keepUntil >= 0 (a restart at that time)
+  // an existing file with the same header keeps its rows up to keepUntil and
+  // the run appends after them.
+  History(MPI_Comm comm, const std::string &path, const std::vector<std::string> &columns, double keepUntil = -1);
   ~History();
+  // Whether the rows before keepUntil were kept from an existing file.
+  bool continued() const { return continued_; }
   void row(const std::vector<double> &values);
 
 private:
   FILE *f_ = nullptr;
   size_t ncol_;
+  bool continued_ = false;
 };
 
 // Cell fields of one DMDA grid written to DIR/<stem>.h5 with DIR/<stem>.xmf.

@@ -84,6 +84,14 @@ void DemSystem::addBond(int64_t ga, V3 xa, double ra, int64_t gb, V3 xb, double 
 }
 
 void DemSystem::setup(double requestedDt) {
+  prepare();
+  computeForces(0.0);
+  dtCrit_ = computeCriticalTimeStep();
+  dt_ = chooseTimeStep(requestedDt, dtCrit_, cfg_.dtSafety).dt;
+}
+
+// Halo and skin from the particles present, expected counts, first rebuild.
+void DemSystem::prepare() {
   MPI_Comm comm = dec_.comm();
   double loc[2] = {0, maxBondLen_}, glob[2];
   for (int i = 0; i < P_.nlocal; ++i) loc[0] = std::max(loc[0], P_.r[i]);
@@ -116,9 +124,95 @@ void DemSystem::setup(double requestedDt) {
   }
   setUp_ = true;
   rebuild();
-  computeForces(0.0);
+}
+
+size_t DemState::particleBytes(int nwall) {
+  return (Particles::packedSize(nwall) + sizeof(double) - 1) / sizeof(double) * sizeof(double);
+}
+
+DemState DemSystem::saveState() const {
+  DemState s;
+  s.step = step_;
+  s.time = time_;
+  s.dt = dt_;
+  s.particleRecordBytes = DemState::particleBytes(P_.nwall);
+  MPI_Allreduce(&maxBondLen_, &s.maxBondLength, 1, MPI_DOUBLE, MPI_MAX, dec_.comm());
+  const size_t rec = DemState::particleBytes(P_.nwall);
+  std::unordered_set<int64_t> mine;
+  for (int i = 0; i < P_.nlocal; ++i) {
+    const size_t at = s.particles.size();
+    P_.pack(i, s.particles);
+    if (s.particles.size() - at != Particles::packedSize(P_.nwall))
+      throw std::logic_error("Particles::packedSize disagrees with Particles::pack");
+    s.particles.resize(at + rec, 0); // zero padding to whole doubles
+    mine.insert(P_.gid[i]);
+  }
+  for (const Bond &b : bonds_.bonds)
+    if (!b.broken && mine.count(b.ga)) BondStore::packRecord(b, s.bonds);
+  if (cfg_.contacts) {
+    HistoryMap hist;
+    pairs_.collectHistory(P_, hist);
+    for (const auto &kv : hist) {
+      if (!mine.count(kv.first.a)) continue; // the pair is saved by its lower-gid end's owner
+      put(s.contacts, kv.first.a);
+      put(s.contacts, kv.first.b);
+      put(s.contacts, kv.second);
+    }
+  }
+  for (const BrokenBondEvent &e : broken_) {
+    put(s.broken, e.ga);
+    put(s.broken, e.gb);
+    put(s.broken, (int64_t)e.step);
+  }
+  return s;
+}
+
+void DemSystem::restoreState(const DemState &all, bool keepSavedDt, double requestedDt) {
+  if (setUp_ || P_.nlocal > 0 || !bonds_.bonds.empty())
+    throw std::logic_error("DemSystem::restoreState needs an empty, not yet set-up system");
+  const size_t rec = DemState::particleBytes(P_.nwall);
+  if (all.particleRecordBytes != rec || all.particles.size() % rec || all.bonds.size() % DemState::kBondBytes ||
+      all.contacts.size() % DemState::kContactBytes || all.broken.size() % DemState::kBrokenBytes)
+    throw std::invalid_argument("DEM state: record sizes do not match this build (walls or layout differ)");
+  const int me = dec_.rank();
+  for (size_t at = 0; at < all.particles.size(); at += rec) {
+    const char *p = all.particles.data() + at;
+    double x[3];
+    std::memcpy(x, p, sizeof x); // a record starts with the position
+    dec_.wrap(x);
+    if (dec_.ownerOf(x) != me) continue;
+    P_.unpackLocal(p);
+  }
+  std::unordered_set<int64_t> mine(P_.gid.begin(), P_.gid.begin() + P_.nlocal);
+  for (const char *p = all.bonds.data(), *e = p + all.bonds.size(); p < e;) {
+    Bond b = BondStore::unpackRecord(p);
+    if (mine.count(b.ga) || mine.count(b.gb)) bonds_.bonds.push_back(b);
+  }
+  for (const char *p = all.contacts.data(), *e = p + all.contacts.size(); p < e;) {
+    const int64_t ga = get<int64_t>(p), gb = get<int64_t>(p);
+    const V3 sh = get<V3>(p);
+    if (mine.count(ga) || mine.count(gb)) restoredHistory_.emplace(PairKey(ga, gb), sh);
+  }
+  for (const char *p = all.broken.data(), *e = p + all.broken.size(); p < e;) {
+    BrokenBondEvent ev;
+    ev.ga = get<int64_t>(p);
+    ev.gb = get<int64_t>(p);
+    ev.step = (long)get<int64_t>(p);
+    if (mine.count(ev.ga)) broken_.push_back(ev);
+  }
+  maxBondLen_ = all.maxBondLength;
+  step_ = all.step;
+  time_ = all.time;
+  prepare();
   dtCrit_ = computeCriticalTimeStep();
-  dt_ = chooseTimeStep(requestedDt, dtCrit_, cfg_.dtSafety).dt;
+  if (!keepSavedDt) {
+    dt_ = chooseTimeStep(requestedDt, dtCrit_, cfg_.dtSafety).dt;
+    return;
+  }
+  if (!(all.dt > 0) || all.dt > dtCrit_ * (1 + 1e-12))
+    throw std::invalid_argument("DEM state: saved time step " + std::to_string(all.dt) +
+                                " s is not below the critical step " + std::to_string(dtCrit_) + " s of this system");
+  dt_ = all.dt;
 }
 
 void DemSystem::rebuild() {
@@ -127,6 +221,10 @@ void DemSystem::rebuild() {
   PetscLogEventBegin(ev.migrate, 0, 0, 0, 0);
   HistoryMap hist;
   if (cfg_.contacts) pairs_.collectHistory(P_, hist);
+  if (!restoredHistory_.empty()) {
+    hist.insert(restoredHistory_.begin(), restoredHistory_.end());
+    restoredHistory_.clear();
+  }
   // Wrap into the periodic box and find the owners of particles that left.
   std::map<int, std::vector<char>> partBuf, bondBuf, histBuf;
   std::map<int, int> npart, nbond, nhist;

@@ -46,6 +46,23 @@ struct BrokenBondEvent {
   long step;
 };
 
+// Everything a restart needs from the DEM, as fixed-size records: the packed
+// migration records of the particles (every per-particle field, contact wall
+// history and coupling payload), intact bonds with their force/moment history,
+// touching contact pairs with their tangential spring, broken-bond events.
+// saveState() returns this rank's share (each bond and contact once, where its
+// lower-gid end is owned); restoreState() takes the whole set from every rank.
+struct DemState {
+  std::vector<char> particles, bonds, contacts, broken;
+  size_t particleRecordBytes = 0; // particleBytes(nwall) of the system that saved it
+  long step = 0;
+  double time = 0, dt = 0, maxBondLength = 0;
+  static size_t particleBytes(int nwall); // record sizes (particles padded to whole doubles)
+  static constexpr size_t kBondBytes = kBondRecordDoubles * sizeof(double);
+  static constexpr size_t kContactBytes = 5 * sizeof(double);
+  static constexpr size_t kBrokenBytes = 3 * sizeof(double);
+};
+
 class DemSystem {
 public:
   DemSystem(const mesh::Decomposition &decomp, const DemConfig &cfg);
@@ -58,6 +75,16 @@ public:
   // Collective: exchange, lists, initial forces, time step (requestedDt <= 0:
   // safety * critical; above critical: std::invalid_argument naming -dem_dt).
   void setup(double requestedDt = 0);
+
+  // Collective, instead of add* + setup(): a system saved by saveState() (any
+  // number of ranks). Keeps the records this rank owns and resumes with the
+  // saved clock and step; forces of the saved step are kept, not recomputed,
+  // so the next step is the one the uninterrupted run would take.
+  // keepSavedDt: continue with the saved step; otherwise choose it as setup()
+  // does from requestedDt (the restart changes the step on purpose).
+  void restoreState(const DemState &all, bool keepSavedDt = true, double requestedDt = 0);
+  // Collective (the max bond length is reduced): this rank's share of the state.
+  DemState saveState() const;
 
   // --- running (collective) ---
   void step();
@@ -113,6 +140,9 @@ private:
   long expectParticles_ = 0, expectBonds_ = 0, brokenOwnedSinceCheck_ = 0;
   std::vector<BrokenBondEvent> broken_;
 
+  HistoryMap restoredHistory_; // contact springs from a restart, merged at the first rebuild
+
+  void prepare();
   void rebuild();
   void computeForces(double dt);
   void integrateFirst();

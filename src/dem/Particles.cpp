@@ -91,7 +91,8 @@ void Particles::permuteLocal(const std::vector<int> &order) {
 }
 
 size_t Particles::packedSize(int nwall) {
-  return sizeof(V3) * 9 + sizeof(Quat) + 4 * sizeof(double) + sizeof(int64_t) + sizeof(int32_t) + sizeof(uint8_t) +
+  // x v w f t fext vpres x0 couplingVel couplingForce; q; couplingCoef r m inertia; gid fibre flags; walls
+  return sizeof(V3) * 10 + sizeof(Quat) + 4 * sizeof(double) + sizeof(int64_t) + sizeof(int32_t) + sizeof(uint8_t) +
          sizeof(double) * 3 * nwall;
 }
 

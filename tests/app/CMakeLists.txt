@@ -24,3 +24,8 @@ set_tests_properties(app_balance PROPERTIES TIMEOUT 600 LABELS "app;np8" PROCESS
 add_test(NAME app_accuracy_presets COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_presets.py)
 set_tests_properties(app_accuracy_presets PROPERTIES TIMEOUT 300 LABELS "app;np2" PROCESSORS 2
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+# Checkpoint/restart (issue 6): resume on another rank count = uninterrupted run; SIGKILL
+# while checkpointing; last good state after a failed step; damaged/incompatible refused.
+add_test(NAME app_restart COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/restart.py)
+set_tests_properties(app_restart PROPERTIES TIMEOUT 900 LABELS "app;np3;restart" PROCESSORS 2
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")

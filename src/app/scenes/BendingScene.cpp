@@ -26,6 +26,7 @@
 #include "couple/VoidFraction.h"
 #include "dem/FibreBuilder.h"
 #include "fvm/FlowDiagnostics.h"
+#include "io/Checkpoint.h"
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -60,6 +61,16 @@ public:
     outInterval_ = opt.real("-output_interval", 0.0, "s", "simulated time between history rows; 0: every fluid step", 0.0);
     bundle_.readVoidFraction(opt);
     damping_ = opt.real("-damping_coefficient", 0.7, "", "local damping alpha (with effect 'damping')", 0.0, 1.0, false);
+    opt.group("Checkpoint and restart");
+    ckInterval_ = opt.real("-checkpoint_interval", 0.0, "s",
+                           "simulated time between checkpoints (DIR/checkpoint.h5, replaced atomically; one more at the "
+                           "end); 0: none",
+                           0.0);
+    restart_ = opt.text("-restart", "",
+                        "checkpoint to resume from, on any number of ranks (same scene, grid, fibres and effects; "
+                        "the DEM step and -couple_interval continue unless given)");
+    dtGiven_ = opt.given("-dem_dt") || opt.given("-dem_dt_safety");
+    intervalGiven_ = opt.given("-couple_interval");
     if (opt.helpOnly()) return;
     bundle_.checkFits(set_.grid, fibre_.fibre.length);
   }
@@ -98,11 +109,30 @@ public:
     cfg.bond = fibre_.bond;
     cfg.dtSafety = fibre_.dtSafety;
     dem_ = std::make_unique<dem::DemSystem>(grid_->decomposition(), cfg);
-    nGlobal_ = dem::addBundle(*dem_, f, layout_, 0.0);
-    try {
-      dem_->setup(fibre_.dt);
-    } catch (const std::invalid_argument &e) {
-      throw InputError(e.what());
+    effects_ = ctx.effects.list();
+    Vec savedMedium = nullptr; // the checkpoint's medium, put back after the set-up void fraction
+    if (!restart_.empty()) {
+      nGlobal_ = (long)layout_.centres.size() * nsf_;
+      DMCreateGlobalVector(medium_->dm(), &savedMedium);
+      io::Restored rs;
+      try {
+        rs = io::readCheckpoint(ctx.comm, restart_, record(0, 0), solver_->state(), savedMedium);
+        dem_->restoreState(rs.dem, !dtGiven_, fibre_.dt);
+      } catch (const std::exception &e) {
+        VecDestroy(&savedMedium);
+        throw InputError(e.what());
+      }
+      startStep_ = (long)rs.run.clock.at("fluid_step");
+      startTime_ = rs.run.clock.at("time");
+      startOutput_ = rs.run.clock.at("output_time");
+      if (!intervalGiven_) interval_ = (int)rs.run.clock.at("couple_interval");
+    } else {
+      nGlobal_ = dem::addBundle(*dem_, f, layout_, 0.0);
+      try {
+        dem_->setup(fibre_.dt);
+      } catch (const std::invalid_argument &e) {
+        throw InputError(e.what());
+      }
     }
     dtDem_ = dem_->timeStep();
 
@@ -110,7 +140,12 @@ public:
     try {
       vfReport_ = vf_->compute(dem_->particles(), *medium_);
     } catch (const std::invalid_argument &e) {
+      VecDestroy(&savedMedium);
       throw InputError(e.what());
+    }
+    if (savedMedium) { // porosity and its previous level as the interrupted run had them
+      VecCopy(savedMedium, medium_->global());
+      VecDestroy(&savedMedium);
     }
     interp_ = std::make_unique<couple::Interpolation>(*grid_, set_.fluid.viscosity);
     exchange_ = std::make_unique<couple::ExchangeDeposition>(*grid_);
@@ -133,7 +168,18 @@ public:
     const double dtCfl = set_.solver.cfl * hmin / uEst;
     if (interval_ == 0) interval_ = (int)std::max(1.0, std::floor(dtCfl / dtDem_ * (1 + 1e-12)));
     dtFluid_ = interval_ * dtDem_;
+    if (!restart_.empty() && std::fabs(startTime_ / dtFluid_ - startStep_) > 1e-6) {
+      // A changed step: count steps from the checkpoint's time.
+      startStep_ = (long)std::llround(startTime_ / dtFluid_);
+      if (std::fabs(startTime_ / dtFluid_ - startStep_) > 1e-6)
+        throw InputError("-restart " + restart_ + ": checkpoint time " + fmt(startTime_) +
+                         " s is not a whole number of fluid steps of " + fmt(dtFluid_) +
+                         " s (choose -couple_interval/-dem_dt so it is, or keep the checkpoint's)");
+    }
     fluidSteps_ = std::max(1L, (long)std::ceil(endTime_ / dtFluid_ - 1e-9));
+    if (!restart_.empty() && fluidSteps_ <= startStep_)
+      throw InputError("-end_time " + fmt(endTime_) + " s is not after the checkpoint time " + fmt(startTime_) +
+                       " s of -restart " + restart_);
     ctx.say("  bundle: %zu fibres of %d spheres (%ld spheres), %s, porosity %.4f (target %.4f), bottom clamped, void "
             "fraction %s (min cell porosity %.4f)\n",
             layout_.centres.size(), nsf_, nGlobal_, bundle_.arrangement.c_str(), layout_.porosity, n_,
@@ -143,6 +189,12 @@ public:
             "u = U/n_min = %.4g m/s, -flow_cfl %g)\n",
             dtDem_, dem_->criticalTimeStep(), dtFluid_, interval_, dtCfl, uEst, set_.solver.cfl);
     ctx.say("  transient to %.4g s: %ld fluid steps, %ld DEM steps\n", endTime_, fluidSteps_, fluidSteps_ * interval_);
+    if (!restart_.empty())
+      ctx.say("  restart from %s at t = %.6g s (fluid step %ld, DEM step %ld)\n", restart_.c_str(), startTime_,
+              startStep_, dem_->stepCount());
+    if (ckInterval_ > 0)
+      ctx.say("  checkpoint every %.4g s to %s\n", ckInterval_, ctx.out.file("checkpoint.h5").c_str());
+    snapshot_ = std::make_unique<io::Checkpoint>(grid_->dm(), medium_->dm());
     if (dtFluid_ > 1.5 * dtCfl)
       ctx.say("  note: -couple_interval %d gives a fluid step %.3g times the CFL bound\n", interval_, dtFluid_ / dtCfl);
 
@@ -159,16 +211,34 @@ public:
   }
 
   bool run(RunContext &ctx, Json &s, std::string &failure) override {
-    History hist(ctx.comm, ctx.out.file("history.csv"), {"time_s", "tip_displacement_m", "mean_tip_displacement_m"});
+    const bool restarted = !restart_.empty();
+    History hist(ctx.comm, ctx.out.file("history.csv"), {"time_s", "tip_displacement_m", "mean_tip_displacement_m"},
+                 restarted ? startTime_ : -1.0);
     const double t0 = MPI_Wtime();
-    double tLast = t0, tOut = 0;
+    double tLast = t0, tOut = restarted ? startOutput_ : 0.0;
     double tipMax = 0, tipMean = 0;
     tipDisplacement(ctx.comm, tipMax, tipMean);
-    hist.row({0.0, tipMax, tipMean});
+    if (!hist.continued()) hist.row({startTime_, tipMax, tipMean});
     long linear = 0;
     int maxPicard = 0;
-    double time = 0, maxCfl = 0;
-    for (long st = 1; st <= fluidSteps_; ++st) {
+    double time = startTime_, maxCfl = 0;
+    double tCheck = startTime_;
+    long long ckBytes = 0;
+    int checkpoints = 0;
+    snapshot_->capture(record(startStep_, tOut), solver_->state(), medium_->global(), *dem_);
+    // A failed step keeps the last good state: the snapshot of the step before.
+    auto keepLastGood = [&](const std::string &why) {
+      const std::string path = ctx.out.file("last_good.h5");
+      try {
+        snapshot_->write(ctx.comm, path);
+        failure = why + "; the last good state (t = " + fmt(snapshot_->run().clock.at("time")) + " s) is in " + path +
+                  " (resume with -restart " + path + ")";
+      } catch (const io::CheckpointError &e) {
+        failure = why + "; the last good state could not be written: " + e.what();
+      }
+      return false;
+    };
+    for (long st = startStep_ + 1; st <= fluidSteps_; ++st) {
       // 1-3: void fraction, forces with the current fluid, exchange into the medium.
       PetscLogStagePush(ctx.effects.stage("drag"));
       vfReport_ = vf_->compute(dem_->particles(), *medium_, couple::PorosityUpdate::Transient, dtFluid_);
@@ -179,10 +249,7 @@ public:
       PetscLogStagePush(ctx.effects.stage("flow"));
       auto rep = solver_->step(*medium_, dtFluid_);
       PetscLogStagePop();
-      if (!rep.converged) {
-        failure = "fluid step " + std::to_string(st) + " did not converge: " + rep.reason;
-        return false;
-      }
+      if (!rep.converged) return keepLastGood("fluid step " + std::to_string(st) + " did not converge: " + rep.reason);
       linear += rep.linearIterations;
       maxPicard = std::max(maxPicard, rep.picardIterations);
       maxCfl = std::max(maxCfl, solver_->convectiveRate() * dtFluid_);
@@ -197,16 +264,30 @@ public:
       PetscLogStagePop();
       time = st * dtFluid_;
       tipDisplacement(ctx.comm, tipMax, tipMean);
-      if (!std::isfinite(tipMax) || !std::isfinite(tipMean) || tipMax > fibreSpec_.length) {
-        failure = "diverged at t = " + fmt(time) + " s (DEM step " + std::to_string(dem_->stepCount()) +
-                  "): tip displacement " + fmt(tipMax) + " m " +
-                  (std::isfinite(tipMax) ? "exceeds the fibre length" : "is not a number") +
-                  "; reduce -dem_dt (or -dem_dt_safety) or -couple_interval";
-        return false;
-      }
+      if (!std::isfinite(tipMax) || !std::isfinite(tipMean) || tipMax > fibreSpec_.length)
+        return keepLastGood("diverged at t = " + fmt(time) + " s (fluid step " + std::to_string(st) + ", DEM step " +
+                            std::to_string(dem_->stepCount()) + "): tip displacement " + fmt(tipMax) + " m " +
+                            (std::isfinite(tipMax) ? "exceeds the fibre length" : "is not a number") +
+                            "; reduce -dem_dt (or -dem_dt_safety) or -couple_interval");
+      const double vmax = dem_->maxSpeed();
+      if (!std::isfinite(vmax))
+        return keepLastGood("diverged at t = " + fmt(time) + " s (fluid step " + std::to_string(st) + ", DEM step " +
+                            std::to_string(dem_->stepCount()) +
+                            "): a particle speed is not a number; reduce -dem_dt (or -dem_dt_safety) or -couple_interval");
       if (time >= tOut + outInterval_ * (1 - 1e-9) || st == fluidSteps_) {
         hist.row({time, tipMax, tipMean});
         tOut = time;
+      }
+      snapshot_->capture(record(st, tOut), solver_->state(), medium_->global(), *dem_);
+      if (ckInterval_ > 0 && (time >= tCheck + ckInterval_ * (1 - 1e-9) || st == fluidSteps_)) {
+        try {
+          ckBytes = snapshot_->write(ctx.comm, ctx.out.file("checkpoint.h5"));
+        } catch (const io::CheckpointError &e) {
+          failure = e.what();
+          return false;
+        }
+        tCheck = time;
+        ++checkpoints;
       }
       const double now = MPI_Wtime();
       if (now - tLast >= 2.0 || st == fluidSteps_) {
@@ -294,7 +375,11 @@ public:
         .set("fibre_arrangement", bundle_.arrangement)
         .set("voidfraction_method", bundle_.voidFractionMethod)
         .set("porosity_floor_hits", (int)vfReport_.floorHits)
-        .set("min_cell_porosity", vfReport_.minPorosity);
+        .set("min_cell_porosity", vfReport_.minPorosity)
+        .set("restarted_from", restart_)
+        .set("restart_time_s", startTime_)
+        .set("checkpoints_written", checkpoints)
+        .set("checkpoint_bytes", (double)ckBytes);
     return true;
   }
 
@@ -386,8 +471,36 @@ private:
     mean = g[1] / (double)layout_.centres.size();
   }
 
+  // What a restart must share with the run that wrote the checkpoint, and where it stands.
+  io::RunRecord record(long fluidStep, double outputTime) const {
+    io::RunRecord r;
+    const auto &g = set_.grid;
+    std::string fx;
+    for (const auto &e : effects_) fx += (fx.empty() ? "" : ",") + e;
+    r.identity = {{"scene", "bending"},
+                  {"grid", std::to_string(g.cells[0]) + "x" + std::to_string(g.cells[1]) + "x" + std::to_string(g.cells[2])},
+                  {"domain_size_m", fmt(g.length[0]) + "," + fmt(g.length[1]) + "," + fmt(g.length[2])},
+                  {"sides_y_z", std::string(mesh::sideKindName(g.sideY)) + "," + mesh::sideKindName(g.sideZ)},
+                  {"spheres", std::to_string(nGlobal_)},
+                  {"spheres_per_fibre", std::to_string(nsf_)},
+                  {"effects", fx},
+                  {"voidfraction_method", bundle_.voidFractionMethod}};
+    r.clock = {{"fluid_step", (double)fluidStep},
+               {"time", fluidStep * dtFluid_},
+               {"output_time", outputTime},
+               {"couple_interval", (double)interval_},
+               {"fluid_dt", dtFluid_}};
+    return r;
+  }
+
   FluidSetup set_;
   FibreSetup fibre_;
+  double ckInterval_ = 0, startTime_ = 0, startOutput_ = 0;
+  std::string restart_;
+  bool dtGiven_ = false, intervalGiven_ = false;
+  long startStep_ = 0;
+  std::vector<std::string> effects_;
+  std::unique_ptr<io::Checkpoint> snapshot_;
   dem::FibreSpec fibreSpec_;
   double n_ = 0.65, thickness_ = 0.005, endTime_ = 0.02, outInterval_ = 0, damping_ = 0.7;
   BundleSetup bundle_;

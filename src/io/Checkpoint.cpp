@@ -1,0 +1,342 @@
+#include "io/Checkpoint.h"
+#include <hdf5.h>
+#include <petscviewerhdf5.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+namespace io {
+namespace {
+
+const char *kFormat = "fibreperm-checkpoint-1";
+
+// PETSc errors become return codes (no trace on stderr) and HDF5 keeps its
+// error stack to itself while a checkpoint is read or written; restored on exit.
+class QuietErrors {
+public:
+  QuietErrors() {
+    PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietErrors() {
+    H5Eset_auto2(H5E_DEFAULT, func_, data_);
+    PetscPopErrorHandler();
+  }
+
+private:
+  H5E_auto2_t func_ = nullptr;
+  void *data_ = nullptr;
+};
+
+// Order-independent checksum of 8-byte words: the sum over words of a mixed
+// (word, position within its record) hash, so any rank count gets the same
+// value and a changed or truncated word changes it.
+uint64_t mix(uint64_t z) {
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+uint64_t localSum(const void *data, size_t words, size_t recordWords) {
+  uint64_t s = 0;
+  const unsigned char *p = static_cast<const unsigned char *>(data);
+  for (size_t k = 0; k < words; ++k) {
+    uint64_t w;
+    std::memcpy(&w, p + 8 * k, 8);
+    s += mix(w ^ mix(k % recordWords + 1));
+  }
+  return s;
+}
+uint64_t globalSum(MPI_Comm comm, uint64_t local) {
+  uint64_t g = 0;
+  MPI_Allreduce(&local, &g, 1, MPI_UINT64_T, MPI_SUM, comm);
+  return g;
+}
+std::string hex(uint64_t v) {
+  char b[20];
+  std::snprintf(b, sizeof b, "%016llx", (unsigned long long)v);
+  return b;
+}
+uint64_t vecSum(MPI_Comm comm, Vec v) {
+  PetscInt n, bs;
+  VecGetLocalSize(v, &n);
+  VecGetBlockSize(v, &bs);
+  const PetscScalar *a;
+  VecGetArrayRead(v, &a);
+  const uint64_t s = localSum(a, (size_t)n, (size_t)std::max<PetscInt>(bs, 1));
+  VecRestoreArrayRead(v, &a);
+  return globalSum(comm, s);
+}
+
+struct Dataset {
+  const char *name;
+  size_t recordBytes;
+};
+
+std::string attr(const std::string &prefix, const std::string &key) { return prefix + key; }
+
+} // namespace
+
+Checkpoint::Checkpoint(DM dmFluid, DM dmMedium) {
+  DMCreateGlobalVector(dmFluid, &fluid_);
+  DMCreateGlobalVector(dmMedium, &medium_);
+}
+
+Checkpoint::~Checkpoint() {
+  VecDestroy(&fluid_);
+  VecDestroy(&medium_);
+}
+
+void Checkpoint::capture(const RunRecord &run, Vec fluid, Vec medium, const dem::DemSystem &dem) {
+  VecCopy(fluid, fluid_);
+  VecCopy(medium, medium_);
+  run_ = run;
+  dem_ = dem.saveState();
+  captured_ = true;
+}
+
+long long Checkpoint::write(MPI_Comm comm, const std::string &path) const {
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  const std::string partial = path + ".partial";
+  const dem::DemState &d = dem_;
+  PetscErrorCode ierr = 0;
+  {
+    QuietErrors quiet;
+    PetscViewer v = nullptr;
+    auto fail = [&](const char *what) {
+      if (v) PetscViewerDestroy(&v);
+      throw CheckpointError("could not write checkpoint " + partial + " (" + what +
+                            "); the previous checkpoint, if any, is unchanged");
+    };
+    ierr = PetscViewerHDF5Open(comm, partial.c_str(), FILE_MODE_WRITE, &v);
+    if (ierr) fail("cannot create the file");
+    ierr = PetscViewerHDF5WriteAttribute(v, "/", "format", PETSC_STRING, kFormat);
+    for (const auto &kv : run_.identity)
+      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", attr("identity_", kv.first).c_str(), PETSC_STRING,
+                                                          kv.second.c_str());
+    for (const auto &kv : run_.clock)
+      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", attr("clock_", kv.first).c_str(), PETSC_REAL,
+                                                          &kv.second);
+    if (ierr) fail("attributes");
+    // Fluid: DMDA vectors, natural ordering.
+    ierr = PetscViewerHDF5PushGroup(v, "/fluid");
+    for (auto fv : {std::make_pair("state", fluid_), std::make_pair("medium", medium_)}) {
+      ierr = ierr ? ierr : PetscObjectSetName((PetscObject)fv.second, fv.first);
+      ierr = ierr ? ierr : VecView(fv.second, v);
+      const std::string sum = hex(vecSum(comm, fv.second));
+      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", (std::string("checksum_fluid_") + fv.first).c_str(),
+                                                          PETSC_STRING, sum.c_str());
+    }
+    ierr = ierr ? ierr : PetscViewerHDF5PopGroup(v);
+    if (ierr) fail("fluid fields");
+    // DEM records, bit-copied into doubles.
+    ierr = PetscViewerHDF5PushGroup(v, "/dem");
+    const std::pair<const char *, const std::vector<char> *> sets[] = {
+        {"particles", &d.particles}, {"bonds", &d.bonds}, {"contacts", &d.contacts}, {"broken", &d.broken}};
+    const size_t recBytes[] = {d.particleRecordBytes, dem::DemState::kBondBytes, dem::DemState::kContactBytes,
+                               dem::DemState::kBrokenBytes};
+    for (int k = 0; k < 4 && !ierr; ++k) {
+      const std::vector<char> &buf = *sets[k].second;
+      const size_t words = buf.size() / 8, recWords = recBytes[k] / 8;
+      long long mine = (long long)words, total = 0;
+      MPI_Allreduce(&mine, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
+      const double records = recWords ? (double)(total / (long long)recWords) : 0.0;
+      ierr = PetscViewerHDF5WriteAttribute(v, "/", (std::string("records_") + sets[k].first).c_str(), PETSC_REAL,
+                                           &records);
+      const double rb = (double)recBytes[k];
+      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", (std::string("record_bytes_") + sets[k].first).c_str(),
+                                                          PETSC_REAL, &rb);
+      const std::string sum = hex(globalSum(comm, localSum(buf.data(), words, std::max<size_t>(recWords, 1))));
+      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", (std::string("checksum_dem_") + sets[k].first).c_str(),
+                                                          PETSC_STRING, sum.c_str());
+      if (ierr || total == 0) continue; // HDF5 cannot hold an empty dataset: the count says 0
+      Vec w;
+      ierr = VecCreateMPI(comm, (PetscInt)words, PETSC_DETERMINE, &w);
+      if (ierr) break;
+      PetscScalar *a;
+      VecGetArray(w, &a);
+      if (words) std::memcpy(a, buf.data(), 8 * words);
+      VecRestoreArray(w, &a);
+      PetscObjectSetName((PetscObject)w, sets[k].first);
+      ierr = VecView(w, v);
+      VecDestroy(&w);
+    }
+    for (auto kv : {std::make_pair("dem_step", (double)d.step), std::make_pair("dem_time", d.time),
+                    std::make_pair("dem_dt", d.dt), std::make_pair("dem_max_bond_length", d.maxBondLength)})
+      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", kv.first, PETSC_REAL, &kv.second);
+    ierr = ierr ? ierr : PetscViewerHDF5PopGroup(v);
+    if (ierr) fail("particle records");
+    const PetscInt complete = 1; // written last: a file without it was cut short
+    ierr = PetscViewerHDF5WriteAttribute(v, "/", "complete", PETSC_INT, &complete);
+    if (ierr) fail("closing attribute");
+    ierr = PetscViewerDestroy(&v);
+    if (ierr) fail("closing the file");
+  }
+  // Only a complete, synced file replaces the previous checkpoint.
+  long long bytes = 0;
+  int ok = 1;
+  if (rank == 0) {
+    const int fd = ::open(partial.c_str(), O_RDONLY);
+    if (fd < 0 || ::fsync(fd) != 0) ok = 0;
+    if (fd >= 0) ::close(fd);
+    if (ok && std::rename(partial.c_str(), path.c_str()) != 0) ok = 0;
+    struct stat st;
+    if (ok && ::stat(path.c_str(), &st) == 0) bytes = (long long)st.st_size;
+    const std::string dir = path.find('/') == std::string::npos ? "." : path.substr(0, path.rfind('/'));
+    const int dfd = ::open(dir.c_str(), O_RDONLY);
+    if (dfd >= 0) {
+      ::fsync(dfd); // the rename itself survives a crash
+      ::close(dfd);
+    }
+  }
+  MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
+  MPI_Bcast(&bytes, 1, MPI_LONG_LONG, 0, comm);
+  if (!ok) throw CheckpointError("could not move checkpoint " + partial + " to " + path);
+  return bytes;
+}
+
+namespace {
+
+herr_t collectName(hid_t, const char *name, const H5A_info_t *, void *out) {
+  static_cast<std::vector<std::string> *>(out)->push_back(name);
+  return 0;
+}
+
+} // namespace
+
+Restored readCheckpoint(MPI_Comm comm, const std::string &path, const RunRecord &current, Vec fluid, Vec medium) {
+  int rank, exists = 0;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0) exists = ::access(path.c_str(), R_OK) == 0;
+  MPI_Bcast(&exists, 1, MPI_INT, 0, comm);
+  if (!exists) throw CheckpointError("-restart " + path + ": no such readable file");
+  Restored out;
+  QuietErrors quiet;
+  PetscViewer v = nullptr;
+  auto fail = [&](const std::string &what) {
+    if (v) PetscViewerDestroy(&v);
+    throw CheckpointError("-restart " + path + ": " + what);
+  };
+  if (H5Fis_hdf5(path.c_str()) <= 0) fail("not an HDF5 file (damaged or truncated)");
+  if (PetscViewerHDF5Open(comm, path.c_str(), FILE_MODE_READ, &v)) fail("cannot be opened as HDF5 (damaged or truncated)");
+  auto readString = [&](const std::string &name, std::string &value) {
+    PetscBool has = PETSC_FALSE;
+    if (PetscViewerHDF5HasAttribute(v, "/", name.c_str(), &has) || !has) return false;
+    char *s = nullptr;
+    if (PetscViewerHDF5ReadAttribute(v, "/", name.c_str(), PETSC_STRING, nullptr, &s) || !s) return false;
+    value = s;
+    PetscFree(s);
+    return true;
+  };
+  auto readReal = [&](const std::string &name, double &value) {
+    PetscBool has = PETSC_FALSE;
+    if (PetscViewerHDF5HasAttribute(v, "/", name.c_str(), &has) || !has) return false;
+    PetscReal r = 0;
+    if (PetscViewerHDF5ReadAttribute(v, "/", name.c_str(), PETSC_REAL, nullptr, &r)) return false;
+    value = r;
+    return true;
+  };
+  std::string format;
+  if (!readString("format", format) || format != kFormat)
+    fail("not a fibreperm checkpoint (no '" + std::string(kFormat) + "' format attribute)");
+  {
+    PetscBool has = PETSC_FALSE;
+    PetscViewerHDF5HasAttribute(v, "/", "complete", &has);
+    if (!has) fail("incomplete: the run stopped while writing it");
+  }
+  // Attribute names, then identity and clock.
+  std::vector<std::string> names;
+  {
+    hid_t fid;
+    if (PetscViewerHDF5GetFileId(v, &fid)) fail("cannot list attributes");
+    hsize_t idx = 0;
+    if (H5Aiterate_by_name(fid, "/", H5_INDEX_NAME, H5_ITER_INC, &idx, collectName, &names, H5P_DEFAULT) < 0)
+      fail("cannot list attributes (damaged)");
+  }
+  for (const std::string &n : names) {
+    if (n.rfind("identity_", 0) == 0) {
+      std::string val;
+      if (!readString(n, val)) fail("attribute " + n + " unreadable (damaged)");
+      out.run.identity[n.substr(9)] = val;
+    } else if (n.rfind("clock_", 0) == 0) {
+      double val;
+      if (!readReal(n, val)) fail("attribute " + n + " unreadable (damaged)");
+      out.run.clock[n.substr(6)] = val;
+    }
+  }
+  for (const auto &kv : current.identity) {
+    auto it = out.run.identity.find(kv.first);
+    if (it == out.run.identity.end()) fail("written by an incompatible run: it has no '" + kv.first + "'");
+    if (it->second != kv.second)
+      fail("written by an incompatible run: " + kv.first + " = " + it->second + " in the checkpoint, " + kv.second +
+           " in this run (a restart needs the same scene, grid, particles and steps)");
+  }
+  // Fluid fields.
+  if (PetscViewerHDF5PushGroup(v, "/fluid")) fail("no fluid group");
+  for (auto fv : {std::make_pair("state", fluid), std::make_pair("medium", medium)}) {
+    PetscObjectSetName((PetscObject)fv.second, fv.first);
+    if (VecLoad(fv.second, v)) fail(std::string("fluid field '") + fv.first + "' unreadable (damaged or another grid)");
+    std::string want;
+    if (!readString(std::string("checksum_fluid_") + fv.first, want) || want != hex(vecSum(comm, fv.second)))
+      fail(std::string("fluid field '") + fv.first + "' fails its checksum (the file is damaged)");
+  }
+  PetscViewerHDF5PopGroup(v);
+  // DEM records: every rank reads all of them (DemSystem::restoreState keeps its own).
+  if (PetscViewerHDF5PushGroup(v, "/dem")) fail("no dem group");
+  std::vector<char> *bufs[] = {&out.dem.particles, &out.dem.bonds, &out.dem.contacts, &out.dem.broken};
+  const char *names4[] = {"particles", "bonds", "contacts", "broken"};
+  for (int k = 0; k < 4; ++k) {
+    double records = -1, rb = 0;
+    if (!readReal(std::string("records_") + names4[k], records) ||
+        !readReal(std::string("record_bytes_") + names4[k], rb) || records < 0 || rb < 8)
+      fail(std::string("record count of '") + names4[k] + "' missing (damaged)");
+    if (k == 0) out.dem.particleRecordBytes = (size_t)rb;
+    if (records > 0) {
+      Vec w, all;
+      VecScatter sc;
+      VecCreate(comm, &w);
+      PetscObjectSetName((PetscObject)w, names4[k]);
+      if (VecLoad(w, v)) {
+        VecDestroy(&w);
+        fail(std::string("'") + names4[k] + "' records unreadable (damaged)");
+      }
+      PetscInt n;
+      VecGetSize(w, &n);
+      if ((double)n != records * rb / 8) {
+        VecDestroy(&w);
+        fail(std::string("'") + names4[k] + "' has the wrong length (damaged)");
+      }
+      VecScatterCreateToAll(w, &sc, &all);
+      VecScatterBegin(sc, w, all, INSERT_VALUES, SCATTER_FORWARD);
+      VecScatterEnd(sc, w, all, INSERT_VALUES, SCATTER_FORWARD);
+      const PetscScalar *a;
+      VecGetArrayRead(all, &a);
+      bufs[k]->assign(reinterpret_cast<const char *>(a), reinterpret_cast<const char *>(a) + 8 * (size_t)n);
+      VecRestoreArrayRead(all, &a);
+      VecScatterDestroy(&sc);
+      VecDestroy(&all);
+      VecDestroy(&w);
+    }
+    // Every rank holds the whole set: its checksum is the full sum (no reduction).
+    std::string want;
+    if (!readString(std::string("checksum_dem_") + names4[k], want) ||
+        want != hex(localSum(bufs[k]->data(), bufs[k]->size() / 8, (size_t)rb / 8)))
+      fail(std::string("'") + names4[k] + "' records fail their checksum (the file is damaged)");
+  }
+  double step = 0;
+  if (!readReal("dem_step", step) || !readReal("dem_time", out.dem.time) || !readReal("dem_dt", out.dem.dt) ||
+      !readReal("dem_max_bond_length", out.dem.maxBondLength))
+    fail("DEM clock missing (damaged)");
+  out.dem.step = (long)step;
+  PetscViewerHDF5PopGroup(v);
+  PetscViewerDestroy(&v);
+  return out;
+}
+
+} // namespace io
