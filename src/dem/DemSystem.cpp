@@ -207,6 +207,9 @@ void DemSystem::restoreState(const DemState &all, bool keepSavedDt, double reque
   dtCrit_ = computeCriticalTimeStep();
   if (!keepSavedDt) {
     dt_ = chooseTimeStep(requestedDt, dtCrit_, cfg_.dtSafety).dt;
+    // The same request recomputed (the critical step moves with the geometry
+    // at round-off level): keep the saved step so the run continues exactly.
+    if (all.dt > 0 && std::fabs(dt_ / all.dt - 1) < 1e-6) dt_ = all.dt;
     return;
   }
   if (!(all.dt > 0) || all.dt > dtCrit_ * (1 + 1e-12))

@@ -225,6 +225,7 @@ public:
     double tCheck = startTime_;
     long long ckBytes = 0;
     int checkpoints = 0;
+    double ckSeconds = 0, captureSeconds = 0;
     snapshot_->capture(record(startStep_, tOut), solver_->state(), medium_->global(), *dem_);
     // A failed step keeps the last good state: the snapshot of the step before.
     auto keepLastGood = [&](const std::string &why) {
@@ -278,10 +279,14 @@ public:
         hist.row({time, tipMax, tipMean});
         tOut = time;
       }
+      const double c0 = MPI_Wtime();
       snapshot_->capture(record(st, tOut), solver_->state(), medium_->global(), *dem_);
+      captureSeconds += MPI_Wtime() - c0;
       if (ckInterval_ > 0 && (time >= tCheck + ckInterval_ * (1 - 1e-9) || st == fluidSteps_)) {
         try {
+          const double w0 = MPI_Wtime();
           ckBytes = snapshot_->write(ctx.comm, ctx.out.file("checkpoint.h5"));
+          ckSeconds += MPI_Wtime() - w0;
         } catch (const io::CheckpointError &e) {
           failure = e.what();
           return false;
@@ -379,7 +384,9 @@ public:
         .set("restarted_from", restart_)
         .set("restart_time_s", startTime_)
         .set("checkpoints_written", checkpoints)
-        .set("checkpoint_bytes", (double)ckBytes);
+        .set("checkpoint_bytes", (double)ckBytes)
+        .set("checkpoint_write_s", ckSeconds)
+        .set("snapshot_capture_s", captureSeconds);
     return true;
   }
 
