@@ -6,9 +6,78 @@
 namespace couple {
 
 VoidFraction::VoidFraction(const mesh::Grid &grid, const VoidFractionParams &params)
-    : grid_(grid), params_(params), builder_(grid, params.method), dep_(grid, 1) {
+    : grid_(grid), params_(params), builder_(grid, params.method), dep_(grid, 1), spread_(grid, 1) {
   if (!(params.porosityFloor > 0 && params.porosityFloor < 1))
     throw std::invalid_argument("-couple_porosity_floor must lie in (0, 1)");
+  DMCreateGlobalVector(dep_.dm(), &seen_);
+}
+
+VoidFraction::~VoidFraction() { VecDestroy(&seen_); }
+
+void VoidFraction::applyFloor(VoidFractionReport &rep) {
+  MPI_Comm comm = PetscObjectComm((PetscObject)grid_.dm());
+  const double cap = 1.0 - params_.porosityFloor, vc = grid_.cellVolume();
+  // Excess below 1e-12 of a cell stays where it is: splitting round-off would
+  // only pass it back and forth (nothing is dropped, so the sum is exact).
+  const double capTol = cap + 1e-12;
+  const auto s0 = grid_.ownedStart(), c = grid_.ownedCount();
+  const auto &N = grid_.cells();
+  std::vector<char> capped((size_t)c[0] * c[1] * c[2], 0);
+  const int kMaxSweeps = 500;
+  double moved = 0;
+  int sweep = 0;
+  for (;; ++sweep) {
+    PetscScalar ***s;
+    DMDAVecGetArray(dep_.dm(), seen_, &s);
+    long over = 0, overAll = 0;
+    for (PetscInt k = s0[2]; k < s0[2] + c[2]; ++k)
+      for (PetscInt j = s0[1]; j < s0[1] + c[1]; ++j)
+        for (PetscInt i = s0[0]; i < s0[0] + c[0]; ++i) over += s[k][j][i] > capTol;
+    MPI_Allreduce(&over, &overAll, 1, MPI_LONG, MPI_SUM, comm);
+    if (overAll == 0 || sweep == kMaxSweeps) {
+      DMDAVecRestoreArray(dep_.dm(), seen_, &s);
+      if (overAll == 0) break;
+      throw std::invalid_argument("-couple_porosity_floor " + std::to_string(params_.porosityFloor) + ": " +
+                                  std::to_string(overAll) + " cells still hold more solid than 1 - floor after " +
+                                  std::to_string(kMaxSweeps) +
+                                  " redistribution sweeps: the particles are too dense for this grid (use coarser "
+                                  "cells, -couple_voidfraction exact, or a lower floor)");
+    }
+    spread_.begin();
+    for (PetscInt k = s0[2]; k < s0[2] + c[2]; ++k)
+      for (PetscInt j = s0[1]; j < s0[1] + c[1]; ++j)
+        for (PetscInt i = s0[0]; i < s0[0] + c[0]; ++i) {
+          if (!(s[k][j][i] > capTol)) continue;
+          // Face neighbours that exist: inside the box, or across a periodic side
+          // with more than one cell (a single periodic cell is its own neighbour).
+          PetscInt nb[6][3];
+          int nn = 0;
+          const PetscInt idx[3] = {i, j, k};
+          for (int d = 0; d < 3; ++d)
+            for (int side = -1; side <= 1; side += 2) {
+              PetscInt q[3] = {idx[0], idx[1], idx[2]};
+              q[d] += side;
+              if (q[d] < 0 || q[d] >= N[d]) {
+                if (!grid_.periodic(d) || N[d] == 1) continue;
+              }
+              std::copy(q, q + 3, nb[nn++]);
+            }
+          if (nn == 0) continue; // a one-cell box: nothing to move to (reported below)
+          const double e = s[k][j][i] - cap;
+          s[k][j][i] = cap;
+          moved += e * vc;
+          capped[((size_t)(k - s0[2]) * c[1] + (j - s0[1])) * c[0] + (i - s0[0])] = 1;
+          for (int q = 0; q < nn; ++q) *spread_.at(nb[q][0], nb[q][1], nb[q][2]) += e / nn;
+        }
+    DMDAVecRestoreArray(dep_.dm(), seen_, &s);
+    spread_.finish();
+    VecAXPY(seen_, 1.0, spread_.global());
+  }
+  long hits = 0;
+  for (char h : capped) hits += h;
+  MPI_Allreduce(&hits, &rep.floorHits, 1, MPI_LONG, MPI_SUM, comm);
+  MPI_Allreduce(&moved, &rep.floorMoved, 1, MPI_DOUBLE, MPI_SUM, comm);
+  rep.floorSweeps = sweep;
 }
 
 VoidFractionReport VoidFraction::compute(const dem::Particles &P, fvm::Medium &medium, PorosityUpdate update,
@@ -36,24 +105,20 @@ VoidFractionReport VoidFraction::compute(const double *x, const double *r, int n
   dep_.finish();
 
   VoidFractionReport rep;
-  double local[2] = {0, 0}; // solid volume, particle volume
-  long hits = 0;
+  VecCopy(dep_.global(), seen_);
+  applyFloor(rep);
+  double local[2] = {0, 0}; // solid volume the fluid sees, particle volume
   double nmin = 1;
   for (int p = 0; p < n; ++p) local[1] += fp_.volume[p];
-  const PetscScalar *s;
-  VecGetArrayRead(dep_.global(), &s);
+  const PetscScalar *s, *raw;
+  VecGetArrayRead(seen_, &s);
+  VecGetArrayRead(dep_.global(), &raw);
   PetscInt idx = 0;
-  const double floor = params_.porosityFloor;
   medium.forEachCell([&](double, double, double, PetscScalar *v) {
+    nmin = std::min(nmin, 1.0 - raw[idx]);
     const double solid = s[idx++];
     local[0] += solid * vc;
-    const double raw = 1.0 - solid;
-    nmin = std::min(nmin, raw);
-    double nn = raw;
-    if (nn < floor) {
-      nn = floor;
-      ++hits;
-    }
+    const double nn = 1.0 - solid;
     const double prev = v[fvm::kN];
     v[fvm::kN] = nn;
     if (update == PorosityUpdate::Steady) {
@@ -64,10 +129,10 @@ VoidFractionReport VoidFraction::compute(const double *x, const double *r, int n
       v[fvm::kMassSource] = -(nn - prev) / dt;
     }
   });
-  VecRestoreArrayRead(dep_.global(), &s);
+  VecRestoreArrayRead(dep_.global(), &raw);
+  VecRestoreArrayRead(seen_, &s);
   double global[2];
   MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, comm);
-  MPI_Allreduce(&hits, &rep.floorHits, 1, MPI_LONG, MPI_SUM, comm);
   MPI_Allreduce(&nmin, &rep.minPorosity, 1, MPI_DOUBLE, MPI_MIN, comm);
   rep.solidVolume = global[0];
   rep.particleVolume = global[1];

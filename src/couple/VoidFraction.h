@@ -3,7 +3,10 @@
 // footprints (seed eq. 5 weights), deposited on a dof=1 DMDA compatible with the
 // fluid grid and written into fvm::Medium. A porosity floor keeps n > 0 where
 // particles overlap (bonded chains of touching spheres overlap nothing, but a
-// coarse centre method can stack several spheres into one cell); hits are counted.
+// centre method on cells thinner than the spheres can stack several into one
+// cell). The floor conserves solid: what a cell holds above 1 - floor moves to
+// its face neighbours, sweep after sweep, so the fluid sees every particle's
+// volume; the cells capped are counted.
 #include "couple/Footprint.h"
 #include "couple/GhostDeposit.h"
 #include "fvm/Medium.h"
@@ -26,9 +29,11 @@ enum class PorosityUpdate {
 };
 
 struct VoidFractionReport {
-  long floorHits = 0;         // cells whose n was raised to the floor (global)
+  long floorHits = 0;         // cells that were over-full and capped at the floor (global)
+  int floorSweeps = 0;        // redistribution sweeps needed
+  double floorMoved = 0;      // solid volume moved to neighbours by the floor (m^3, global)
   double minPorosity = 1;     // before the floor (global)
-  double solidVolume = 0;     // sum over cells of (1-n_raw) V_cell (global)
+  double solidVolume = 0;     // sum over cells of (1-n) V_cell as the fluid sees it (global)
   double particleVolume = 0;  // sum of 4/3 pi r^3 over owned particles (global)
 };
 
@@ -47,6 +52,8 @@ public:
   const Footprints &footprints() const { return fp_; }
   // Raw solid fraction (before the floor) of the last compute, global dof=1 Vec.
   Vec solidFraction() const { return dep_.global(); }
+  // Solid fraction the fluid sees (after the conserving floor), global dof=1 Vec.
+  Vec floored() const { return seen_; }
   DM dm() const { return dep_.dm(); }
   const VoidFractionParams &params() const { return params_; }
 
@@ -54,8 +61,18 @@ private:
   const mesh::Grid &grid_;
   VoidFractionParams params_;
   FootprintBuilder builder_;
-  GhostDeposit dep_;
+  GhostDeposit dep_, spread_;
+  Vec seen_ = nullptr;
   Footprints fp_;
+
+  // Moves solid above 1 - floor to face neighbours until none is over; throws
+  // std::invalid_argument if it cannot (more solid than the cells can hold).
+  void applyFloor(VoidFractionReport &rep);
+
+public:
+  ~VoidFraction();
+  VoidFraction(const VoidFraction &) = delete;
+  VoidFraction &operator=(const VoidFraction &) = delete;
 };
 
 } // namespace couple

@@ -112,6 +112,7 @@ static std::vector<double> reference(const mesh::Grid &grid, couple::VoidFractio
 struct Field {
   couple::VoidFractionReport rep;
   std::vector<double> solid; // natural order, rank 0
+  std::vector<double> seen;  // after the floor, natural order, rank 0
 };
 
 static Field run(const mesh::Grid &grid, couple::VoidFractionParams prm, const std::vector<Sphere> &all) {
@@ -127,6 +128,7 @@ static Field run(const mesh::Grid &grid, couple::VoidFractionParams prm, const s
   Field f;
   f.rep = vf.compute(x.data(), r.data(), (int)r.size(), medium);
   f.solid = fvm::gatherNatural(vf.dm(), vf.solidFraction(), 0);
+  f.seen = fvm::gatherNatural(vf.dm(), vf.floored(), 0);
   return f;
 }
 
@@ -214,6 +216,22 @@ static void onGrid(Checker &ck) {
     const double vs = sphereVolume(0.45 * h) * 4 / (h * h * h);
     ck.equal("floor hits (one over-full cell)", (double)f.rep.floorHits, 1);
     ck.below("raw minimum porosity = 1 - 4 V/V_cell", std::fabs(f.rep.minPorosity - (1 - vs)), 1e-12);
+    // The floor conserves: the excess 4 V/V_cell - 0.95 went to the 6 face neighbours.
+    ck.below("floored field holds the particles' volume", std::fabs(f.rep.solidVolume / f.rep.particleVolume - 1), 1e-12);
+    ck.below("moved volume = (4 V/V_cell - (1 - floor)) V_cell",
+             std::fabs(f.rep.floorMoved / (h * h * h) - (vs - 0.95)), 1e-12);
+    double maxSeen = 0, atFloorCell = 0, neighbour = 0;
+    for (size_t q = 0; q < f.seen.size(); ++q) maxSeen = std::max(maxSeen, f.seen[q]);
+    if (!f.seen.empty()) {
+      atFloorCell = f.seen[(2 * 6 + 2) * 12 + 2];   // cell (2,2,2) of 12 x 6 x 6
+      neighbour = f.seen[(2 * 6 + 2) * 12 + 3];     // its +x face neighbour
+    }
+    MPI_Bcast(&maxSeen, 1, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+    MPI_Bcast(&atFloorCell, 1, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+    MPI_Bcast(&neighbour, 1, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+    ck.below("no cell above 1 - floor after the floor", maxSeen - 0.95, 1e-15);
+    ck.below("the over-full cell sits at 1 - floor", std::fabs(atFloorCell - 0.95), 1e-15);
+    ck.below("a face neighbour got 1/6 of the excess", std::fabs(neighbour - (vs - 0.95) / 6), 1e-15);
   }
 }
 

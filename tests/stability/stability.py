@@ -131,13 +131,17 @@ if group == "flow":
     if s:
         fluid_checks(name, s, 0.01, 0.03 / 96)
     # Porosity driven to its floor: centre void fraction on cells (39 um) thinner than the
-    # fibre pitch, so whole sphere columns land in one cell (raw porosity < 0), floor 0.3.
+    # fibre pitch, so whole sphere columns land in one cell (raw porosity < 0), floor 0.3;
+    # the floor moves the excess solid to face neighbours (conserving).
     name = "porosity floor (centre, n = 0.35 s = 2/3, 384 x 4 x 4 cells, floor 0.3)"
     s = ok_run(name, run(2, PERM, "-couple_voidfraction", "centre", "-fibre_porosity", "0.35", *EQ,
                          "-da_grid_x", "384", "-couple_porosity_floor", "0.3"))
     if s:
         check(s["porosity_floor_hits"] > 0 and s["min_cell_porosity"] < 0.3,
               f"{name}: {s['porosity_floor_hits']} floor hits, raw min cell porosity {s['min_cell_porosity']:.4g} (before the floor)")
+        # The floor conserves: the solid above 1 - floor moved to neighbours, none lost.
+        check(abs(s["solid_volume_error"]) < 1e-10,
+              f"{name}: conserving floor, solid volume the fluid sees - particle volume = {s['solid_volume_error']:.2e} (< 1e-10)")
         check(s["permeability_m2"] > 0 and s["max_divergence_per_s"] < 1e-6 * 0.01 / (0.015 / 384),
               f"{name}: finite K {s['permeability_m2']:.4e} m^2 (K/d^2 {s['dimensionless_permeability']:.4e}), "
               f"max div {s['max_divergence_per_s']:.2e} 1/s, solid volume error {s['solid_volume_error']:.2e}")
