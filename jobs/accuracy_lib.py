@@ -92,7 +92,7 @@ BENDING = dict(
         dict(name="grid_y (d/h_y)", base="1", order=None, ref="0.25", values=[
             _grid("0.25", 0.32e-3, y=1), _grid("0.5", 0.16e-3, y=2), _grid("1", 0.08e-3, y=4),
             _grid("2", 0.04e-3, y=8)]),
-        dict(name="grid_z (L/h_z)", base="8", order=2, values=[
+        dict(name="grid_z (L/h_z)", base="8", order=None, values=[
             _grid("4", 0.4e-3, z=4), _grid("8", 0.2e-3, z=8), _grid("16", 0.1e-3, z=16)]),
         dict(name="couple_interval", base="2000", order=1, values=[
             (str(n), {"-couple_interval": str(n)}, n * 2.5e-8) for n in [20000, 8000, 4000, 2000, 1000, 500]]),
@@ -113,6 +113,11 @@ BENDING = dict(
         dict(name="couple_interval @10x1", base=None, order=1, additive=False, values=[
             (str(n), {"-couple_interval": str(n), "-da_grid_x": "10", "-da_grid_y": "1"}, n * 2.5e-8)
             for n in [40000, 20000, 8000, 4000, 2000, 1000, 500, 250]]),
+        # z along the fibre: 8 and 16 cells agree (3.6e-5); 32 cells (h_z = 50 um < the sphere
+        # spacing 80 um) leaves the homogenised regime as x and y do: the plateau is the limit
+        dict(name="grid_z @10x1", base=None, order=None, ref="16", additive=False, values=[
+            (str(z), {"-da_grid_z": str(z), "-couple_interval": "500", "-da_grid_x": "10", "-da_grid_y": "1"},
+             0.0016 / z) for z in (8, 16, 32)]),
         dict(name="dem_dt / critical @10x1", base=None, order=2, additive=False, values=[
             (f"{dt / 1.46059348668e-07:.3g}", {"-dem_dt": f"{dt:.4g}", "-couple_interval": str(n), "-da_grid_x": "10",
                                               "-da_grid_y": "1"}, dt)
@@ -123,7 +128,7 @@ BENDING = dict(
     # Q_ref = the all-finest run + (Q_k* - Q_k(its value)) for the knobs whose sweeps give
     # the remaining error at that run's settings (fluid step 1.25e-5 s = 500 x 2.5e-8 s)
     correct_all_fine=[("couple_interval @10x1", "500"), ("dem_dt / critical @10x1", "0.0856"),
-                      ("grid_z (L/h_z)", "16")],
+                      ("grid_z @10x1", "16")],
 )
 
 SCENES = {"permeability": PERMEABILITY, "bending": BENDING}

@@ -42,7 +42,7 @@ ap.add_argument("--fresh", action="store_true", help="ignore cached points")
 ap.add_argument("--only-report", action="store_true", help="no runs; report from the cache")
 ap.add_argument("--presets", action="store_true", help="also run the three -accuracy presets")
 ap.add_argument("--all-fine", action="store_true", help="also run every knob at its finest value")
-ap.add_argument("--retime", default="", help="rerun the cached points of knobs whose name contains this")
+ap.add_argument("--retime", default="", help="rerun the cached points of knobs whose name contains this (ALL: every knob)")
 ap.add_argument("--repeat", type=int, default=2, help="timing repeats of the permeability points (min taken)")
 a = ap.parse_args()
 
@@ -54,11 +54,18 @@ def point(scene, knob, value, opts, repeat=1, keep_grid=True):
     case = L.SCENES[scene]
     d = L.merged(case, opts, keep_grid)
     key = f"{scene}|{'grid-from-preset' if not keep_grid else ''}|" + " ".join(f"{k} {v}" for k, v in sorted(d.items()))
-    retime = bool(a.retime) and a.retime in knob and not cache.get(key, {}).get("retimed")
+    retime = bool(a.retime) and (a.retime == "ALL" or a.retime in knob) and not cache.get(key, {}).get("retimed")
+    if a.retime == "FLAGGED":  # the points whose "retimed" flag is False in the cache
+        retime = cache.get(key, {}).get("retimed") is False
     if key not in cache or cache[key].get("ok") is None or retime:
         if a.only_report:
             return None
-        cache[key] = L.run(a.exe, a.ranks, case, opts, repeat=repeat, keep_grid=keep_grid)
+        old = cache.get(key)
+        new = L.run(a.exe, a.ranks, case, opts, repeat=repeat, keep_grid=keep_grid)
+        # a re-timing keeps the faster of the two runs (the load of the shared machine only adds time)
+        if retime and old and old.get("ok") and new.get("ok") and old["wall_s"] < new["wall_s"]:
+            new.update({k: old[k] for k in ("wall_s", "cpu_s", "stages", "load") if k in old})
+        cache[key] = new
         cache[key]["retimed"] = retime
         os.makedirs(os.path.dirname(a.cache), exist_ok=True)
         json.dump(cache, open(a.cache, "w"), indent=1)
@@ -82,12 +89,13 @@ for scene in a.scenes.split(","):
     rep = a.repeat if scene == "permeability" else 1
     for knob in case["knobs"]:
         for value, opts, h in knob["values"]:
-            r = point(scene, knob["name"], value, opts, repeat=rep)
+            # the cheap bending points (homogenised grid) get the permeability's repeats too
+            r = point(scene, knob["name"], value, opts, repeat=a.repeat if "@10x1" in knob["name"] else rep)
             if r:
                 pts.append(r)
     if a.presets:
         for preset in ["fast", "balanced", "accurate"]:
-            r = point(scene, "preset", preset, {"-accuracy": preset}, repeat=rep, keep_grid=False)
+            r = point(scene, "preset", preset, {"-accuracy": preset}, repeat=a.repeat, keep_grid=False)
             if r:
                 pts.append(r)
     if case.get("reference"):
@@ -95,7 +103,7 @@ for scene in a.scenes.split(","):
         if r:
             pts.append(r)
     if a.all_fine:
-        r = point(scene, "all_fine", "all finest", case["all_fine"], repeat=1)
+        r = point(scene, "all_fine", "all finest", case["all_fine"], repeat=a.repeat if scene == "bending" else 1)
         if r:
             pts.append(r)
     results[scene] = pts

@@ -49,10 +49,11 @@ Preset presetFor(const std::string &scene, const std::string &preset) {
   if (scene == "bending") {
     // The grid is the same for all three (at >= 1.6 spacings per cell the void fraction is
     // cheap and the DEM dominates); they differ in the DEM step and the fluid step
-    // (-couple_interval DEM steps: 2.3e-4, 5.8e-5, 1.2e-5 s for the fibres of input/bending.opts).
+    // (-couple_interval DEM steps: 4.7e-5, 1.2e-5, 1.2e-5 s for the fibres of input/bending.opts;
+    // on this grid a fluid step costs little next to the DEM steps between two of them).
     const GridRule g{1.6, false, {true, true, false}};
-    if (preset == "fast") return {g, {{"-dem_dt_safety", "0.8"}, {"-couple_interval", "2000"}}};
-    if (preset == "balanced") return {g, {{"-dem_dt_safety", "0.4"}, {"-couple_interval", "1000"}}};
+    if (preset == "fast") return {g, {{"-dem_dt_safety", "0.8"}, {"-couple_interval", "400"}}};
+    if (preset == "balanced") return {g, {{"-dem_dt_safety", "0.8"}, {"-couple_interval", "100"}}};
     if (preset == "accurate") return {g, {{"-dem_dt_safety", "0.4"}, {"-couple_interval", "200"}}};
   }
   return {};

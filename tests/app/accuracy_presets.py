@@ -72,7 +72,7 @@ bend = ["-end_time", "2e-4", "-output_interval", "0"]
 bend_ng = opts_without_grid("bending")
 p, s = run(bend_ng, "-accuracy", "fast", *bend)
 ok = s is not None
-check(ok and "-couple_interval 2000" in s["accuracy_applied"] and s["couple_interval"] == 2000,
+check(ok and "-couple_interval 400" in s["accuracy_applied"] and s["couple_interval"] == 400,
       f"bending -accuracy fast: couple_interval {s['couple_interval'] if ok else '-'} from the preset")
 p, s = run(bend_ng, "-accuracy", "fast", "-couple_interval", "3000", *bend)
 check(s is not None and s["couple_interval"] == 3000, "bending: -couple_interval 3000 beats the preset")
