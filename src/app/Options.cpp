@@ -66,12 +66,9 @@ bool OptionReader::flag(const char *name, bool def, const char *help) {
 
 std::string OptionReader::text(const char *name, const std::string &def, const char *help,
                                const std::vector<std::string> &choices) {
-  std::string h = help;
-  if (!choices.empty()) {
-    h += " (";
-    for (size_t i = 0; i < choices.size(); ++i) h += (i ? "|" : "") + choices[i];
-    h += ")";
-  }
+  std::string h = help, list;
+  for (size_t i = 0; i < choices.size(); ++i) list += (i ? "|" : "") + choices[i];
+  if (!choices.empty()) h += " (" + list + ")";
   record(name, "", def, h.c_str());
   if (helpOnly_) return def;
   char buf[PETSC_MAX_PATH_LEN] = "";
@@ -79,7 +76,7 @@ std::string OptionReader::text(const char *name, const std::string &def, const c
   PetscOptionsGetString(nullptr, nullptr, name, buf, sizeof buf, &set);
   std::string v = set ? buf : def;
   if (!choices.empty() && std::find(choices.begin(), choices.end(), v) == choices.end())
-    throw InputError(std::string(name) + " = '" + v + "' is not one of: " + h.substr(h.find('(')));
+    throw InputError(std::string(name) + " = '" + v + "' is not one of: " + list);
   return v;
 }
 
