@@ -40,6 +40,7 @@ ap.add_argument("--bending-weight", type=float, default=65.0,
                 help="-balance_particle_weight for the bending balance runs (cells per sphere)")
 ap.add_argument("--no-balance", action="store_true")
 ap.add_argument("--balance-only", action="store_true", help="rerun only the balance runs; scaling rows from OUT.csv")
+ap.add_argument("--plot-only", action="store_true", help="no runs: tables and plot from OUT.csv and OUT_balance.csv")
 a = ap.parse_args()
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
 timing = [int(x) for x in a.timing_ranks.split(",") if x]
@@ -137,17 +138,17 @@ def ghost_cells(scene, study, P, s):
     return worst
 
 rows = []
-if a.balance_only:
-    def num(v):
+def num(v):
+    try:
+        return int(v)
+    except ValueError:
         try:
-            return int(v)
+            return float(v)
         except ValueError:
-            try:
-                return float(v)
-            except ValueError:
-                return v
+            return v
+if a.balance_only or a.plot_only:
     rows = [{k: num(v) for k, v in r.items()} for r in csv.DictReader(open(a.out + ".csv"))]
-for scene in ([] if a.balance_only else scenes):
+for scene in ([] if a.balance_only or a.plot_only else scenes):
     for study in ("strong", "weak"):
         ref = None
         for P in timing + checks:
@@ -204,7 +205,9 @@ def decomp(s):
         " / y " + " ".join(map(str, s["ownership_y"])) + " / z " + " ".join(map(str, s["ownership_z"]))
 
 brows = []
-if not a.no_balance:
+if a.plot_only and os.path.exists(a.out + "_balance.csv"):
+    brows = [{k: num(v) for k, v in r.items()} for r in csv.DictReader(open(a.out + "_balance.csv"))]
+if not a.no_balance and not a.plot_only:
     for P in (3, 4):
         if "permeability" in scenes:
             for b, wgt in (("none", None), ("particles", None), ("particles", 1.0)):
@@ -223,7 +226,9 @@ if not a.no_balance:
             geo = ["-domain_size", "0.002,0.00032,0.0032", "-da_grid_x", "20", "-da_grid_y", "4", "-da_grid_z", "16",
                    "-bundle_thickness", "0.00032", "-fibre_length", "0.0032"]
             q0 = run("permeability", P, geo, False)
-            q = run("permeability", P, geo + ["-balance", "particles", "-balance_particle_weight", str(a.bending_weight)], False)
+            # -balance_min_width: the bending scene's DEM halo (0.096 mm here) must fit in every rank box.
+            q = run("permeability", P, geo + ["-balance", "particles", "-balance_particle_weight", str(a.bending_weight),
+                                              "-balance_min_width", "0.0001"], False)
             own = ["-da_ownership_" + c + " " + ",".join(map(str, q["ownership_" + c])) for c in "xyz"]
             for b, qq, extra in (("none", q0, []), ("particles (-da_ownership_* from -balance particles)", q,
                                                     [t for o in own for t in o.split()])):
@@ -236,6 +241,7 @@ if not a.no_balance:
                               "answer": s["tip_displacement_m"]})
     for r in brows:
         print("balance", r, flush=True)
+if brows and not a.plot_only:
     with open(a.out + "_balance.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(brows[0].keys()))
         w.writeheader()
@@ -285,16 +291,19 @@ for scene, mk in (("permeability", "o"), ("bending", "s")):
             continue
         P = [r["ranks"] for r in rs]
         ax[0].plot(P, [r["wall_s"] for r in rs], ls, marker=mk, label=f"{scene} {study}")
-        ax[1].plot(P, [r["bytes_per_rank_step_mean"] for r in rs], ls, marker=mk, label=f"{scene} {study}")
+        step = "Picard it." if scene == "permeability" else "fluid step"
+        ax[1].plot([r["ranks"] for r in rs if r["ranks"] > 1], [r["bytes_per_rank_step_mean"] for r in rs if r["ranks"] > 1],
+                   ls, marker=mk, label=f"{scene} {study} (per {step})")
 for x in ax:
     x.set_xscale("log", base=2)
     x.set_xlabel("ranks")
     x.axvspan(max(timing) + 0.5, max(timing + checks) * 1.2, color="0.9", zorder=0)
     x.legend(fontsize=8)
 ax[0].set_ylabel("wall time, s")
+ax[0].set_yscale("log")
 ax[0].set_title(f"wall time (shaded: oversubscribed on 2 cores, checks not timings)", fontsize=9)
 ax[1].set_ylabel("bytes sent per rank per step (PETSc log)")
-ax[1].set_yscale("symlog", linthresh=1e3)
+ax[1].set_yscale("log")
 ax[1].set_title("communication volume per rank per step", fontsize=9)
 fig.tight_layout()
 fig.savefig(a.out + ".png", dpi=110)

@@ -1,4 +1,5 @@
 #include "app/BundleOptions.h"
+#include <algorithm>
 
 namespace app {
 
@@ -67,10 +68,12 @@ void BundleSetup::readBalance(OptionReader &opt, double defaultParticleWeight) {
                      {"none", "particles"});
   balanceParticleWeight = opt.real("-balance_particle_weight", defaultParticleWeight, "cells",
                                    "-balance particles: work of one sphere counted in fluid cells", 0.0, 1e6, false);
+  balanceMinWidth = opt.real("-balance_min_width", 0.0, "m",
+                             "-balance particles: narrowest rank box along any direction (0: one cell)", 0.0);
 }
 
 mesh::GridSpec BundleSetup::balancedGrid(MPI_Comm comm, const mesh::GridSpec &spec, const dem::FibreSpec &f,
-                                         double zBase) const {
+                                         double zBase, double minWidth) const {
   if (balance == "none") return spec;
   for (int d = 0; d < 3; ++d)
     if (!spec.ownership[d].empty()) throw InputError("-balance particles sets the ownership ranges itself");
@@ -81,9 +84,11 @@ mesh::GridSpec BundleSetup::balancedGrid(MPI_Comm comm, const mesh::GridSpec &sp
   // Every rank knows the layout; each contributes every size-th fibre (counts are summed).
   const std::vector<double> x = sphereCentres(lay, 0.5 * f.diameter, zBase, rank, size);
   try {
-    return mesh::weightedOwnership(comm, spec, x.data(), (int)(x.size() / 3), partitionCost());
+    mesh::PartitionCost cost = partitionCost();
+    cost.minWidth = std::max(cost.minWidth, minWidth);
+    return mesh::weightedOwnership(comm, spec, x.data(), (int)(x.size() / 3), cost);
   } catch (const std::invalid_argument &e) {
-    throw InputError(std::string("-balance particles: ") + e.what() + " (fewer cells than ranks in a direction?)");
+    throw InputError(std::string("-balance particles: ") + e.what() + " (-balance_min_width, -da_grid_*, ranks)");
   }
 }
 

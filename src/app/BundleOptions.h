@@ -18,6 +18,7 @@ struct BundleSetup {
   double porosityFloor = 0.05;
   std::string balance = "none";     // rank decomposition: none (PETSc's even split) or particles
   double balanceParticleWeight = 1; // work of one sphere in fluid cells (cost model of -balance particles)
+  double balanceMinWidth = 0;       // m, narrowest rank box of -balance particles
 
   void readBundle(OptionReader &opt);       // -fibre_porosity, -bundle_thickness
   void readLayout(OptionReader &opt);       // -fibre_arrangement, -fibre_seed
@@ -32,12 +33,14 @@ struct BundleSetup {
 
   // -balance, -balance_particle_weight (default given by the scene: its measured cost ratio).
   void readBalance(OptionReader &opt, double defaultParticleWeight);
-  mesh::PartitionCost partitionCost() const { return {1.0, balanceParticleWeight, 1}; }
+  mesh::PartitionCost partitionCost() const { return {1.0, balanceParticleWeight, 1, balanceMinWidth}; }
   // The grid spec to build the fluid grid from: `spec` unchanged for -balance none;
   // for -balance particles, ownership ranges that balance cells + weight * spheres
   // per rank for the spheres of this bundle (layout from `spec`, fibres with
-  // bottom end at zBase, as dem::addBundle places them). Collective over comm.
-  mesh::GridSpec balancedGrid(MPI_Comm comm, const mesh::GridSpec &spec, const dem::FibreSpec &f, double zBase) const;
+  // bottom end at zBase, as dem::addBundle places them). Every rank box is at least
+  // max(-balance_min_width, minWidth) wide (a DEM scene passes its particle halo). Collective.
+  mesh::GridSpec balancedGrid(MPI_Comm comm, const mesh::GridSpec &spec, const dem::FibreSpec &f, double zBase,
+                              double minWidth = 0) const;
 };
 
 // Sphere centres of a layout (fibre bottom at zBase): fibres i with i % stride == offset.

@@ -98,7 +98,10 @@ GridSpec weightedOwnership(MPI_Comm comm, const GridSpec &spec, const double *x,
   long total = 0;
   for (long c : counts[0]) total += c;
   std::array<std::vector<double>, 3> w;
+  Int3 minCells;
   for (int d = 0; d < 3; ++d) {
+    const double h = spec.length[d] / spec.cells[d];
+    minCells[d] = std::max(cost.minCells, (int)std::ceil(cost.minWidth / h - 1e-9));
     const double slabCells = (double)spec.cells[0] * spec.cells[1] * spec.cells[2] / spec.cells[d];
     w[d].resize(spec.cells[d]);
     for (int i = 0; i < spec.cells[d]; ++i) w[d][i] = cost.cell * slabCells + cost.particle * (double)counts[d][i];
@@ -122,14 +125,14 @@ GridSpec weightedOwnership(MPI_Comm comm, const GridSpec &spec, const double *x,
       bool ok = true;
       for (int d = 0; d < 3; ++d) {
         if (spec.procs[d] > 0 && spec.procs[d] != p[d]) ok = false;
-        if ((long)p[d] * cost.minCells > spec.cells[d]) ok = false;
+        if (p[d] > 1 && (long)p[d] * minCells[d] > spec.cells[d]) ok = false; // one rank: the whole box
       }
       if (!ok) continue;
       Cand c;
       c.p = p;
       std::array<std::vector<double>, 3> frac, cells;
       for (int d = 0; d < 3; ++d) {
-        c.own[d] = splitContiguous(w[d], p[d], cost.minCells);
+        c.own[d] = splitContiguous(w[d], p[d], p[d] > 1 ? minCells[d] : 1);
         int pos = 0;
         for (PetscInt k : c.own[d]) {
           long pc = 0;
@@ -150,7 +153,9 @@ GridSpec weightedOwnership(MPI_Comm comm, const GridSpec &spec, const double *x,
     }
   }
   if (cands.empty())
-    throw std::invalid_argument("no rank grid of " + std::to_string(size) + " ranks fits the cells (-da_processors_*?)");
+    throw std::invalid_argument("no rank grid of " + std::to_string(size) + " ranks gives every rank at least " +
+                                std::to_string(minCells[0]) + "," + std::to_string(minCells[1]) + "," +
+                                std::to_string(minCells[2]) + " cells along x,y,z");
   double best = 1e300;
   for (const auto &c : cands) best = std::min(best, c.work);
   const Cand *pick = nullptr;

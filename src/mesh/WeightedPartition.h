@@ -22,6 +22,7 @@ struct PartitionCost {
   double cell = 1.0;     // work of one fluid cell (the unit)
   double particle = 1.0; // work of one particle, in cells
   int minCells = 1;      // fewest cells a rank may own per direction
+  double minWidth = 0;   // m: narrowest rank box along a direction split over ranks (e.g. the DEM halo)
 };
 
 // Splits w into `parts` contiguous pieces, each of at least minCount entries,

@@ -1,4 +1,4 @@
 add_executable(test_weighted_partition test_weighted_partition.cpp)
 target_link_libraries(test_weighted_partition PRIVATE fibreperm_mesh)
 target_include_directories(test_weighted_partition PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-fibreperm_add_mpi_test(NAME mesh_weighted_partition COMMAND test_weighted_partition RANKS 1 3 4 LABELS mesh)
+fibreperm_add_mpi_test(NAME mesh_weighted_partition COMMAND test_weighted_partition RANKS 1 2 3 4 LABELS mesh)

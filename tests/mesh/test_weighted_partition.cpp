@@ -74,7 +74,7 @@ int main(int argc, char **argv) {
     } catch (const std::invalid_argument &) {
       threw = true;
     }
-    ck.check(threw, "splitContiguous refuses 5 cells in 3 pieces of >= 2 (%g, %g)", 0, 0);
+    ck.check(threw, "splitContiguous refuses %g cells in 3 pieces of >= %g", 5, 2);
     // Uniform weights: the even split.
     const auto even = mesh::splitContiguous(std::vector<double>(12, 1.0), 4, 1);
     ck.check(even == std::vector<PetscInt>{3, 3, 3, 3}, "uniform weights split evenly (%g pieces of %g)", 4, 3);
@@ -107,8 +107,8 @@ int main(int argc, char **argv) {
       MPI_Bcast(r0.data(), (int)r0.size(), MPIU_INT, 0, PETSC_COMM_WORLD);
       same &= r0 == b.ownership[d];
     }
-    ck.check(sums, "weighted ranges sum to the cell counts (%g, %g)", 0, 0);
-    ck.check(same, "every rank computes the same ranges (%g, %g)", 0, 0);
+    ck.check(sums, "weighted ranges sum to the cell counts (%g directions checked on %g ranks)", 3, size);
+    ck.check(same, "every rank computes the same ranges (%g directions, %g ranks)", 3, size);
     // Loads before and after, with particle owners from each grid's decomposition.
     std::vector<double> all = x;
     int n0 = (int)all.size();
@@ -130,9 +130,33 @@ int main(int argc, char **argv) {
     testing_common::say("  %d ranks: work max/mean %.4f (PETSc's split) -> %.4f (weighted)\n", size, imb[0], imb[1]);
     ck.equal("every particle has exactly one owner (PETSc's split)", (double)counted[0], 3000);
     ck.equal("every particle has exactly one owner (weighted split)", (double)counted[1], 3000);
+    // A minimum box width (the DEM halo of a particle scene) holds in every direction.
+    mesh::PartitionCost wide = cost;
+    wide.minWidth = 0.0048; // 19.2 cells of 0.25 mm in x: at most 2 ranks along x; y and z are 1 mm
+    bool refused = false;
+    mesh::GridSpec bw;
+    try {
+      bw = mesh::weightedOwnership(PETSC_COMM_WORLD, g, x.data(), (int)x.size() / 3, wide);
+    } catch (const std::invalid_argument &) {
+      refused = true;
+    }
+    double narrowest = 1e300;
+    if (!refused)
+      for (int d = 0; d < 3; ++d)
+        if (bw.ownership[d].size() > 1)
+          for (PetscInt k : bw.ownership[d]) narrowest = std::min(narrowest, k * g.length[d] / g.cells[d]);
+    // 1 mm in y, z admits one rank there; 12 mm in x at most 2: more than 2 ranks must be refused.
+    if (size <= 2) {
+      ck.check(!refused, "minWidth 4.8 mm on %g rank(s) is accepted (up to %g fit)", size, 2);
+      if (size == 2) ck.above("narrowest split rank box with minWidth 4.8 mm, m", narrowest, 0.0048 - 1e-12);
+    }
+    else ck.check(refused, "minWidth 4.8 mm on %g ranks is refused (at most %g fit)", size, 2);
     if (size > 1) {
       ck.below("weighted split: work max/mean", imb[1], 1.1);
-      ck.check(imb[1] < imb[0], "weighted split lowers work max/mean (%.4f < %.4f)", imb[1], imb[0]);
+      if (size == 2) // the centred slab is split evenly by PETSc already
+        ck.check(imb[1] <= imb[0] + 1e-12, "weighted split keeps work max/mean (%.4f <= %.4f)", imb[1], imb[0]);
+      else
+        ck.check(imb[1] < imb[0], "weighted split lowers work max/mean (%.4f < %.4f)", imb[1], imb[0]);
     } else
       ck.equal("one rank: work max/mean", imb[1], 1.0);
   }
