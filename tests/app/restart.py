@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Checkpoint/restart of the bending scene through the executable:
-  - a run stopped half way with a checkpoint and resumed on another rank count
-    ends where the uninterrupted run ends (tip, drag, step count, history: 1e-8);
+  - a run stopped half way with a checkpoint (2 ranks) and resumed on 3 ranks with
+    -balance particles ends where the uninterrupted 1-rank run ends (tip, drag, step
+    count, history: 1e-8);
   - the run killed (SIGKILL) while checkpointing every step always leaves a
     checkpoint.h5 that restarts (the previous one stays valid while a new one is written);
   - a fluid step that fails keeps the last good state (last_good.h5), and resuming
@@ -83,13 +84,19 @@ check(half is not None and half["checkpoints_written"] >= 2 and os.path.exists(c
       "bytes), no .partial left")
 resumed_out = os.path.join(work, "resumed")
 shutil.copytree(half_out, resumed_out)
-p = subprocess.run(cmd(3, resumed_out, "-end_time", T_END, "-restart", ck), capture_output=True, text=True)
+# The resumed run also balances its decomposition (-balance particles): another
+# decomposition than the writer's, and the balanced answer must equal the default one.
+p = subprocess.run(cmd(3, resumed_out, "-end_time", T_END, "-restart", ck, "-balance", "particles"),
+                   capture_output=True, text=True)
 s = json.load(open(os.path.join(resumed_out, "summary.json"))) if p.returncode == 0 else None
-check(s is not None and "restart from" in p.stdout, "restart on 3 ranks ran")
+check(s is not None and "restart from" in p.stdout, "restart on 3 ranks with -balance particles ran")
 if s and ref:
     check(abs(s["restart_time_s"] - half["simulated_time_s"]) < 1e-15, f"resumed at t = {s['restart_time_s']:.6g} s")
-    same_end(s, ref, "restart 2 -> 3 ranks")
-    same_history(resumed_out, ref_out, "restart 2 -> 3 ranks")
+    check(s["balance"] == "particles" and s["particle_imbalance"] < 1.5,
+          f"balanced: spheres per rank max {s['particles_per_rank_max']}, mean {s['particles_per_rank_mean']:.1f} "
+          f"(imbalance {s['particle_imbalance']:.3f})")
+    same_end(s, ref, "restart 2 -> 3 balanced ranks")
+    same_history(resumed_out, ref_out, "restart 2 -> 3 balanced ranks")
 
 # --- killed (SIGKILL) while checkpointing every fluid step (1000 DEM steps):
 # checkpoint.h5 always restarts. Whether a kill lands inside a write is timing:

@@ -53,6 +53,7 @@ public:
     opt.group("Bundle");
     bundle_.readBundle(opt);
     bundle_.readLayout(opt);
+    bundle_.readBalance(opt, 65.0); // -balance, -balance_particle_weight (measured cost ratio), -balance_min_width
     n_ = bundle_.porosity;
     thickness_ = bundle_.thickness;
     opt.group("bending scene: coupling");
@@ -81,6 +82,14 @@ public:
         throw InputError(std::string("the bending scene moves bonded fibres in a flow: effect '") + e + "' must be active");
     fibre_.applyEffects(ctx.effects);
     const auto &fx = ctx.effects;
+    {
+      // -balance particles: ownership ranges from cell + sphere work; every rank box at
+      // least the DEM halo max(2r, 1.1 bond) + skin <= 1.5 max(1, s) d wide.
+      dem::FibreSpec fb = fibre_.fibre;
+      fb.ends = dem::EndCondition::BottomFixed;
+      const double halo = 1.5 * std::max(1.0, fb.spacingRatio) * fb.diameter;
+      set_.grid = bundle_.balancedGrid(ctx.comm, set_.grid, fb, 0.0, halo);
+    }
     grid_ = std::make_unique<mesh::Grid>(ctx.comm, set_.grid, 4);
     medium_ = std::make_unique<fvm::Medium>(*grid_);
     fvm::FlowBoundary bc;
@@ -346,6 +355,15 @@ public:
     writeFluidFields(ctx.comm, ctx.out.path(), *grid_, *solver_, *medium_, *cells_);
     long long brokenLocal = (long long)dem_->brokenBonds().size(), broken = 0;
     MPI_Allreduce(&brokenLocal, &broken, 1, MPI_LONG_LONG, MPI_SUM, ctx.comm);
+    {
+      const mesh::Int3 oc = grid_->ownedCount();
+      const mesh::RankLoad load = mesh::rankLoad(ctx.comm, (long)oc[0] * oc[1] * oc[2],
+                                                 (long)dem_->particles().nlocal, bundle_.partitionCost());
+      s.set("balance", bundle_.balance)
+          .set("particles_per_rank_max", (int)load.particlesMax)
+          .set("particles_per_rank_mean", load.particlesMean)
+          .set("particle_imbalance", load.particleImbalance());
+    }
     s.set("tip_displacement_m", tipMax)
         .set("broken_bonds", (int)broken)
         .set("mean_tip_displacement_m", tipMean)
