@@ -99,7 +99,11 @@ double sphereBoxVolume(const double c[3], double r, const double lo[3], const do
   std::sort(br.begin(), br.begin() + nb);
 
   const Gauss &g = gauss();
-  const double tol = 1e-15 * r * r * r;
+  // Piece tolerance 1e-13 r^3 (2.4e-14 of the sphere): Gauss on a smooth piece is far more
+  // accurate than the one-vs-two-halves estimate, and a tighter bound (1e-15 r^3, below
+  // round-off) only bisected round-off noise to the depth cap: 13 x the time on
+  // input/bending.opts (drag stage 1.33 -> 0.10 s) with the same tip to 12 digits.
+  const double tol = 1e-13 * r * r * r;
   // Gauss-Legendre of area(m + h sin t) h cos t over [t0, t1].
   auto rule = [&](double m, double h, double t0, double t1) {
     const double tm = 0.5 * (t0 + t1), th = 0.5 * (t1 - t0);
