@@ -251,7 +251,12 @@ public:
     for (long st = startStep_ + 1; st <= fluidSteps_; ++st) {
       // 1-3: void fraction, forces with the current fluid, exchange into the medium.
       PetscLogStagePush(ctx.effects.stage("drag"));
-      vfReport_ = vf_->compute(dem_->particles(), *medium_, couple::PorosityUpdate::Transient, dtFluid_);
+      try { // moved particles can overfill cells beyond what the floor can place
+        vfReport_ = vf_->compute(dem_->particles(), *medium_, couple::PorosityUpdate::Transient, dtFluid_);
+      } catch (const std::exception &e) {
+        PetscLogStagePop();
+        return keepLastGood("void fraction at fluid step " + std::to_string(st) + ": " + e.what());
+      }
       sampleForces();
       exchange_->deposit(vf_->footprints(), pf_.coefficient.data(), up_.data(), pf_.fluidExplicit.data(), *medium_);
       PetscLogStagePop();
