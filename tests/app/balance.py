@@ -9,24 +9,18 @@
   * bad input names the option: -balance with an unknown value, a negative
     -balance_particle_weight, -da_ownership_x not summing to -da_grid_x.
 Usage: balance.py (uses up to 8 ranks with --oversubscribe)."""
-import json, os, subprocess, sys, tempfile
+import os, sys
 
-exe, src = os.environ["FIBREPERM_EXE"], os.environ["FIBREPERM_SOURCE_DIR"]
-passed = failed = 0
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from apptest import Checks, fibreperm, input_file
 
-def check(ok, what):
-    global passed, failed
-    print(("PASS " if ok else "FAIL ") + what, flush=True)
-    passed, failed = passed + ok, failed + (not ok)
+check = Checks()
+
 
 def run(np, *extra):
-    out = tempfile.mkdtemp()
-    p = subprocess.run(["mpirun", "--oversubscribe", "-n", str(np), exe, "-options_file",
-                        os.path.join(src, "input", "permeability.opts"), "-output_dir", out, *extra],
-                       capture_output=True, text=True)
-    if p.returncode != 0:
-        return None, p
-    return json.load(open(os.path.join(out, "summary.json"))), p
+    s, p, _ = fibreperm(np, "-options_file", input_file("permeability.opts"), *extra)
+    return s, p
+
 
 tight = ["-flow_picard_rtol", "1e-11", "-flow_linear_rtol", "1e-12"]
 rel = lambda a, b: abs(a - b) / abs(b)
@@ -80,5 +74,4 @@ for args, name in ((["-balance", "metis"], "-balance"),
     lines = [l for l in p.stderr.splitlines() + p.stdout.splitlines() if "fibreperm: error:" in l]
     check(s is None and p.returncode == 1 and len(lines) == 1 and name in lines[0],
           f"{' '.join(args)}: exit {p.returncode}, error line names {name}: {lines[0] if lines else '(none)'}")
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+check.finish()

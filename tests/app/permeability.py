@@ -5,25 +5,19 @@
     (-fibre_sphere_spacing 2/3): K/d^2 at n = 0.4 within 30 % of 1.7e-3, and
     inside the seed's 2.5e-3 .. 1e-1 band at n = 0.45, 0.6, 0.75;
   * the particle bundle conserves the solid volume (void fraction) to 1e-12."""
-import json, os, subprocess, sys, tempfile
+import os, sys
 
-exe, src = os.environ["FIBREPERM_EXE"], os.environ["FIBREPERM_SOURCE_DIR"]
-passed = failed = 0
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from apptest import Checks, fibreperm, input_file
 
-def check(ok, what):
-    global passed, failed
-    print(("PASS " if ok else "FAIL ") + what)
-    passed, failed = passed + ok, failed + (not ok)
+check = Checks()
+
 
 def run(np, *extra):
-    out = tempfile.mkdtemp()
-    p = subprocess.run(["mpirun", "--oversubscribe", "-n", str(np), exe, "-options_file",
-                        os.path.join(src, "input", "permeability.opts"), "-output_dir", out, *extra],
-                       capture_output=True, text=True)
-    if p.returncode != 0:
+    s, p, _ = fibreperm(np, "-options_file", input_file("permeability.opts"), *extra)
+    if s is None:
         print(p.stderr)
-        return None
-    return json.load(open(os.path.join(out, "summary.json")))
+    return s
 
 tight = ["-flow_picard_rtol", "1e-11", "-flow_linear_rtol", "1e-12"]
 K = {np: run(np, *tight) for np in (1, 2, 3)}
@@ -49,5 +43,4 @@ for n in (0.45, 0.6, 0.75):
         check(2.5e-3 <= r <= 1e-1, f"K/d^2 at n = {n}: {r:.4e} inside the seed's band 2.5e-3 .. 1e-1")
     else:
         check(False, f"run at n = {n}")
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+check.finish()

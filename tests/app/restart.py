@@ -13,32 +13,20 @@
 The case is tests/app/bending.py's (input/bending.opts, stiffer bonds, faster inlet)."""
 import json, os, shutil, signal, struct, subprocess, sys, tempfile, time
 
-exe, src = os.environ["FIBREPERM_EXE"], os.environ["FIBREPERM_SOURCE_DIR"]
-passed = failed = 0
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from apptest import EXE, Checks, fibreperm, input_file
 
-
-def check(ok, what):
-    global passed, failed
-    print(("PASS " if ok else "FAIL ") + what, flush=True)
-    passed, failed = passed + bool(ok), failed + (not ok)
-
-
-CASE = ["-options_file", os.path.join(src, "input", "bending.opts"), "-bond_normal_stiffness", "1.85e12",
+check = Checks()
+CASE = ["-options_file", input_file("bending.opts"), "-bond_normal_stiffness", "1.85e12",
         "-inlet_velocity", "0.05", "-couple_interval", "10000", "-output_interval", "0.0005",
         "-flow_linear_rtol", "1e-12", "-flow_picard_rtol", "1e-12"]
 T_END, T_HALF = "0.002", "0.001"
 work = tempfile.mkdtemp(prefix="fibreperm_restart_")
 
 
-def cmd(ranks, out, *extra):
-    return ["mpirun", "--oversubscribe", "-n", str(ranks), exe, *CASE, "-output_dir", out, *extra]
-
-
 def run(ranks, name, *extra):
-    out = os.path.join(work, name)
-    p = subprocess.run(cmd(ranks, out, *extra), capture_output=True, text=True)
-    summary = os.path.join(out, "summary.json")
-    s = json.load(open(summary)) if p.returncode == 0 and os.path.exists(summary) else None
+    """The case on RANKS ranks into WORK/NAME (which may already hold a run to continue)."""
+    s, p, out = fibreperm(ranks, *CASE, *extra, out=os.path.join(work, name))
     if s is None:
         print(p.stdout[-3000:], p.stderr[-3000:])
     return s, out, p
@@ -82,13 +70,10 @@ check(half is not None and half["checkpoints_written"] >= 2 and os.path.exists(c
       not os.path.exists(ck + ".partial"),
       f"half run on 2 ranks wrote checkpoints ({half and half['checkpoints_written']}, {half and half['checkpoint_bytes']:.0f} "
       "bytes), no .partial left")
-resumed_out = os.path.join(work, "resumed")
-shutil.copytree(half_out, resumed_out)
+shutil.copytree(half_out, os.path.join(work, "resumed"))
 # The resumed run also balances its decomposition (-balance particles): another
 # decomposition than the writer's, and the balanced answer must equal the default one.
-p = subprocess.run(cmd(3, resumed_out, "-end_time", T_END, "-restart", ck, "-balance", "particles"),
-                   capture_output=True, text=True)
-s = json.load(open(os.path.join(resumed_out, "summary.json"))) if p.returncode == 0 else None
+s, resumed_out, p = run(3, "resumed", "-end_time", T_END, "-restart", ck, "-balance", "particles")
 check(s is not None and "restart from" in p.stdout, "restart on 3 ranks with -balance particles ran")
 if s and ref:
     check(abs(s["restart_time_s"] - half["simulated_time_s"]) < 1e-15, f"resumed at t = {s['restart_time_s']:.6g} s")
@@ -106,7 +91,8 @@ KILLS = (0.0, 0.37, 0.83)
 for k, delay in enumerate(KILLS):
     out = os.path.join(work, f"killed{k}")
     fast = ["-end_time", "0.0003", "-couple_interval", "1000", "-flow_picard_rtol", "1e-8", "-flow_linear_rtol", "1e-10"]
-    proc = subprocess.Popen(cmd(2, out, *fast, "-checkpoint_interval", "1e-9"),
+    proc = subprocess.Popen(["mpirun", "--oversubscribe", "-n", "2", EXE, *CASE, *fast, "-checkpoint_interval", "1e-9",
+                             "-output_dir", out],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     ck_k = os.path.join(out, "checkpoint.h5")
     t0 = time.time()
@@ -131,9 +117,7 @@ for k, delay in enumerate(KILLS):
 print(f"{mid_write} of {len(KILLS)} kills landed inside a checkpoint write")
 
 # --- a failing fluid step keeps the last good state, which resumes to the uninterrupted end.
-bad_out = os.path.join(work, "failing")
-p = subprocess.run(cmd(2, bad_out, "-end_time", T_END, "-restart", ck, "-flow_linear_max_it", "1"),
-                   capture_output=True, text=True)
+_, bad_out, p = run(2, "failing", "-end_time", T_END, "-restart", ck, "-flow_linear_max_it", "1")
 lg = os.path.join(bad_out, "last_good.h5")
 err = [l for l in (p.stdout + p.stderr).split("\n") if l.startswith("fibreperm: error:")]
 check(p.returncode != 0 and len(err) == 1 and "last_good.h5" in err[0] and os.path.exists(lg) and
@@ -148,8 +132,8 @@ if os.path.exists(lg) and ref:
 
 # --- refused checkpoints.
 def refused(path, what, expect, *extra):
-    out = os.path.join(work, "refused_" + what.replace(" ", "_"))
-    p = subprocess.run(cmd(2, out, "-end_time", T_END, "-restart", path, *extra), capture_output=True, text=True)
+    _, p, out = fibreperm(2, *CASE, "-end_time", T_END, "-restart", path, *extra,
+                          out=os.path.join(work, "refused_" + what.replace(" ", "_")))
     text = p.stdout + p.stderr
     err = [l for l in text.split("\n") if l.startswith("fibreperm: error:")]
     ok = (p.returncode != 0 and len(err) == 1 and expect in err[0] and "-restart" in err[0] and
@@ -179,7 +163,6 @@ if os.path.exists(ck):
     refused(ck, "another effect set", "effects", "-effects", "breakage")
     refused(ck, "end time before the checkpoint", "not after the checkpoint", "-end_time", "0.0005")
 
-print(f"{passed} passed, {failed} failed")
-if failed == 0:
+if check.failed == 0:
     shutil.rmtree(work, ignore_errors=True)
-sys.exit(1 if failed else 0)
+check.finish()
