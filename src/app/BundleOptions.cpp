@@ -82,7 +82,7 @@ mesh::GridSpec BundleSetup::balancedGrid(MPI_Comm comm, const mesh::GridSpec &sp
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
   // Every rank knows the layout; each contributes every size-th fibre (counts are summed).
-  const std::vector<double> x = sphereCentres(lay, 0.5 * f.diameter, zBase, rank, size);
+  const std::vector<double> x = sphereCentres(f, lay, zBase, rank, size);
   try {
     mesh::PartitionCost cost = partitionCost();
     cost.minWidth = std::max(cost.minWidth, minWidth);
@@ -92,13 +92,13 @@ mesh::GridSpec BundleSetup::balancedGrid(MPI_Comm comm, const mesh::GridSpec &sp
   }
 }
 
-std::vector<double> sphereCentres(const dem::BundleLayout &layout, double radius, double zBase, int offset,
+std::vector<double> sphereCentres(const dem::FibreSpec &f, const dem::BundleLayout &layout, double zBase, int offset,
                                   int stride) {
   std::vector<double> x;
   for (size_t i = offset; i < layout.centres.size(); i += stride)
     for (int k = 0; k < layout.spheresPerFibre; ++k) {
-      const double p[3] = {layout.centres[i][0], layout.centres[i][1], zBase + radius + k * layout.spacing};
-      x.insert(x.end(), p, p + 3);
+      const dem::V3 p = dem::sphereCentre(f, layout.centres[i][0], layout.centres[i][1], zBase, k);
+      x.insert(x.end(), {p[0], p[1], p[2]});
     }
   return x;
 }

@@ -43,8 +43,9 @@ struct BundleSetup {
                               double minWidth = 0) const;
 };
 
-// Sphere centres of a layout (fibre bottom at zBase): fibres i with i % stride == offset.
-std::vector<double> sphereCentres(const dem::BundleLayout &layout, double radius, double zBase, int offset = 0,
-                                  int stride = 1);
+// Sphere centres of a layout (fibre bottom at zBase, as dem::addBundle places them):
+// fibres i with i % stride == offset.
+std::vector<double> sphereCentres(const dem::FibreSpec &f, const dem::BundleLayout &layout, double zBase,
+                                  int offset = 0, int stride = 1);
 
 } // namespace app

@@ -71,9 +71,9 @@ BundleLayout layoutBundle(const FibreSpec &f, const BundleSpec &b) {
 int addFibre(DemSystem &sys, const FibreSpec &f, double x, double y, double zBase, int64_t gidOffset, int fibreId,
              const SphereHook &hook) {
   const int n = spheresPerFibre(f);
-  const double r = 0.5 * f.diameter, s = f.spacingRatio * f.diameter;
+  const double r = 0.5 * f.diameter;
   const int nc = std::max(0, f.clampedSpheres);
-  auto pos = [&](int k) { return V3{x, y, zBase + r + k * s}; };
+  auto pos = [&](int k) { return sphereCentre(f, x, y, zBase, k); };
   for (int k = 0; k < n; ++k) {
     ParticleInit p;
     p.gid = gidOffset + k;

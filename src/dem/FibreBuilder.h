@@ -40,6 +40,10 @@ struct BundleLayout {
 };
 
 int spheresPerFibre(const FibreSpec &f);
+// Centre of sphere k (0 at the bottom) of a fibre with axis (x, y) and bottom at zBase.
+inline V3 sphereCentre(const FibreSpec &f, double x, double y, double zBase, int k) {
+  return V3{x, y, zBase + 0.5 * f.diameter + k * (f.spacingRatio * f.diameter)};
+}
 // Throws std::invalid_argument if the arrangement cannot reach the porosity.
 BundleLayout layoutBundle(const FibreSpec &f, const BundleSpec &b);
 

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -73,12 +74,11 @@ uint64_t vecSum(MPI_Comm comm, Vec v) {
   return globalSum(comm, s);
 }
 
-struct Dataset {
-  const char *name;
-  size_t recordBytes;
-};
-
-std::string attr(const std::string &prefix, const std::string &key) { return prefix + key; }
+// The four record sets of dem::DemState, in file order (writer and reader share it).
+const char *const kDemSets[4] = {"particles", "bonds", "contacts", "broken"};
+template <class State> auto demBuffers(State &d) {
+  return std::array<decltype(&d.particles), 4>{&d.particles, &d.bonds, &d.contacts, &d.broken};
+}
 
 } // namespace
 
@@ -118,10 +118,10 @@ long long Checkpoint::write(MPI_Comm comm, const std::string &path) const {
     if (ierr) fail("cannot create the file");
     ierr = PetscViewerHDF5WriteAttribute(v, "/", "format", PETSC_STRING, kFormat);
     for (const auto &kv : run_.identity)
-      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", attr("identity_", kv.first).c_str(), PETSC_STRING,
+      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", ("identity_" + kv.first).c_str(), PETSC_STRING,
                                                           kv.second.c_str());
     for (const auto &kv : run_.clock)
-      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", attr("clock_", kv.first).c_str(), PETSC_REAL,
+      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", ("clock_" + kv.first).c_str(), PETSC_REAL,
                                                           &kv.second);
     if (ierr) fail("attributes");
     // Fluid: DMDA vectors, natural ordering.
@@ -137,23 +137,22 @@ long long Checkpoint::write(MPI_Comm comm, const std::string &path) const {
     if (ierr) fail("fluid fields");
     // DEM records, bit-copied into doubles.
     ierr = PetscViewerHDF5PushGroup(v, "/dem");
-    const std::pair<const char *, const std::vector<char> *> sets[] = {
-        {"particles", &d.particles}, {"bonds", &d.bonds}, {"contacts", &d.contacts}, {"broken", &d.broken}};
+    const auto bufs = demBuffers(d);
     const size_t recBytes[] = {d.particleRecordBytes, dem::DemState::kBondBytes, dem::DemState::kContactBytes,
                                dem::DemState::kBrokenBytes};
     for (int k = 0; k < 4 && !ierr; ++k) {
-      const std::vector<char> &buf = *sets[k].second;
+      const std::vector<char> &buf = *bufs[k];
       const size_t words = buf.size() / 8, recWords = recBytes[k] / 8;
       long long mine = (long long)words, total = 0;
       MPI_Allreduce(&mine, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
       const double records = recWords ? (double)(total / (long long)recWords) : 0.0;
-      ierr = PetscViewerHDF5WriteAttribute(v, "/", (std::string("records_") + sets[k].first).c_str(), PETSC_REAL,
+      ierr = PetscViewerHDF5WriteAttribute(v, "/", (std::string("records_") + kDemSets[k]).c_str(), PETSC_REAL,
                                            &records);
       const double rb = (double)recBytes[k];
-      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", (std::string("record_bytes_") + sets[k].first).c_str(),
+      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", (std::string("record_bytes_") + kDemSets[k]).c_str(),
                                                           PETSC_REAL, &rb);
       const std::string sum = hex(globalSum(comm, localSum(buf.data(), words, std::max<size_t>(recWords, 1))));
-      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", (std::string("checksum_dem_") + sets[k].first).c_str(),
+      ierr = ierr ? ierr : PetscViewerHDF5WriteAttribute(v, "/", (std::string("checksum_dem_") + kDemSets[k]).c_str(),
                                                           PETSC_STRING, sum.c_str());
       if (ierr || total == 0) continue; // HDF5 cannot hold an empty dataset: the count says 0
       Vec w;
@@ -163,7 +162,7 @@ long long Checkpoint::write(MPI_Comm comm, const std::string &path) const {
       VecGetArray(w, &a);
       if (words) std::memcpy(a, buf.data(), 8 * words);
       VecRestoreArray(w, &a);
-      PetscObjectSetName((PetscObject)w, sets[k].first);
+      PetscObjectSetName((PetscObject)w, kDemSets[k]);
       ierr = VecView(w, v);
       VecDestroy(&w);
     }
@@ -289,28 +288,27 @@ Restored readCheckpoint(MPI_Comm comm, const std::string &path, const RunRecord 
   PetscViewerHDF5PopGroup(v);
   // DEM records: every rank reads all of them (DemSystem::restoreState keeps its own).
   if (PetscViewerHDF5PushGroup(v, "/dem")) fail("no dem group");
-  std::vector<char> *bufs[] = {&out.dem.particles, &out.dem.bonds, &out.dem.contacts, &out.dem.broken};
-  const char *names4[] = {"particles", "bonds", "contacts", "broken"};
+  const auto bufs = demBuffers(out.dem);
   for (int k = 0; k < 4; ++k) {
     double records = -1, rb = 0;
-    if (!readReal(std::string("records_") + names4[k], records) ||
-        !readReal(std::string("record_bytes_") + names4[k], rb) || records < 0 || rb < 8)
-      fail(std::string("record count of '") + names4[k] + "' missing (damaged)");
+    if (!readReal(std::string("records_") + kDemSets[k], records) ||
+        !readReal(std::string("record_bytes_") + kDemSets[k], rb) || records < 0 || rb < 8)
+      fail(std::string("record count of '") + kDemSets[k] + "' missing (damaged)");
     if (k == 0) out.dem.particleRecordBytes = (size_t)rb;
     if (records > 0) {
       Vec w, all;
       VecScatter sc;
       VecCreate(comm, &w);
-      PetscObjectSetName((PetscObject)w, names4[k]);
+      PetscObjectSetName((PetscObject)w, kDemSets[k]);
       if (VecLoad(w, v)) {
         VecDestroy(&w);
-        fail(std::string("'") + names4[k] + "' records unreadable (damaged)");
+        fail(std::string("'") + kDemSets[k] + "' records unreadable (damaged)");
       }
       PetscInt n;
       VecGetSize(w, &n);
       if ((double)n != records * rb / 8) {
         VecDestroy(&w);
-        fail(std::string("'") + names4[k] + "' has the wrong length (damaged)");
+        fail(std::string("'") + kDemSets[k] + "' has the wrong length (damaged)");
       }
       VecScatterCreateToAll(w, &sc, &all);
       VecScatterBegin(sc, w, all, INSERT_VALUES, SCATTER_FORWARD);
@@ -325,9 +323,9 @@ Restored readCheckpoint(MPI_Comm comm, const std::string &path, const RunRecord 
     }
     // Every rank holds the whole set: its checksum is the full sum (no reduction).
     std::string want;
-    if (!readString(std::string("checksum_dem_") + names4[k], want) ||
+    if (!readString(std::string("checksum_dem_") + kDemSets[k], want) ||
         want != hex(localSum(bufs[k]->data(), bufs[k]->size() / 8, (size_t)rb / 8)))
-      fail(std::string("'") + names4[k] + "' records fail their checksum (the file is damaged)");
+      fail(std::string("'") + kDemSets[k] + "' records fail their checksum (the file is damaged)");
   }
   double step = 0;
   if (!readReal("dem_step", step) || !readReal("dem_time", out.dem.time) || !readReal("dem_dt", out.dem.dt) ||

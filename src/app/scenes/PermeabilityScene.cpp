@@ -67,10 +67,7 @@ public:
       const mesh::Decomposition &dec = grid_->decomposition();
       std::string own[3];
       for (int d = 0; d < 3; ++d)
-        for (size_t p = 0; p + 1 < dec.cuts(d).size(); ++p) {
-          const double h = grid_->h(d);
-          own[d] += (p ? "," : "") + std::to_string((long)std::llround((dec.cuts(d)[p + 1] - dec.cuts(d)[p]) / h));
-        }
+        for (int n : cellsPerRank(d)) own[d] += (own[d].empty() ? "" : ",") + std::to_string(n);
       ctx.say("  decomposition (-balance %s): %d x %d x %d ranks, cells per rank x [%s] y [%s] z [%s]\n",
               bundle_.balance.c_str(), dec.procs()[0], dec.procs()[1], dec.procs()[2], own[0].c_str(), own[1].c_str(),
               own[2].c_str());
@@ -119,10 +116,7 @@ public:
     MPI_Allreduce(MPI_IN_PLACE, &t[1], 1, MPI_DOUBLE, MPI_SUM, ctx.comm);
     const double tMean = t[1] / ctx.ranks;
     const mesh::Decomposition &dec = grid_->decomposition();
-    std::vector<int> own[3];
-    for (int d = 0; d < 3; ++d)
-      for (size_t p = 0; p + 1 < dec.cuts(d).size(); ++p)
-        own[d].push_back((int)std::llround((dec.cuts(d)[p + 1] - dec.cuts(d)[p]) / grid_->h(d)));
+    std::vector<int> own[3] = {cellsPerRank(0), cellsPerRank(1), cellsPerRank(2)};
     s.set("balance", bundle_.balance)
         .set("balance_particle_weight", bundle_.balanceParticleWeight)
         .set("procs", std::vector<int>{dec.procs()[0], dec.procs()[1], dec.procs()[2]})
@@ -141,6 +135,13 @@ public:
   }
 
 private:
+  // Cells each rank slab holds along direction d (the DMDA ownership ranges).
+  std::vector<int> cellsPerRank(int d) const {
+    const auto &cuts = grid_->decomposition().cuts(d);
+    std::vector<int> n;
+    for (size_t p = 0; p + 1 < cuts.size(); ++p) n.push_back((int)std::llround((cuts[p + 1] - cuts[p]) / grid_->h(d)));
+    return n;
+  }
   dem::FibreSpec fibreSpec() const {
     dem::FibreSpec f;
     f.diameter = d_;
@@ -155,7 +156,7 @@ private:
     layout_ = bundle_.layout(fibreSpec(), *grid_, 0.0);
     const mesh::Decomposition &dec = grid_->decomposition();
     const double r = 0.5 * d_;
-    const std::vector<double> all = sphereCentres(layout_, r, zBase());
+    const std::vector<double> all = sphereCentres(fibreSpec(), layout_, zBase());
     x_.clear();
     r_.clear();
     for (size_t i = 0; i < all.size(); i += 3) {
