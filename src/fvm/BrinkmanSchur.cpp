@@ -9,9 +9,19 @@ BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &flui
   dm1_ = grid.createCompatible(1);
   DMDASetInterpolationType(dm1_, DMDA_Q0); // cell-centred hierarchy for geometric MG
   DMSetMatType(dm1_, MATAIJ);
-  DMCreateMatrix(dm1_, &L_);
   DMCreateGlobalVector(dm1_, &diag_);
   VecDuplicate(diag_, &tmp_);
+  // L is a 7-point operator: preallocate 7 entries per row (DMCreateMatrix on the
+  // BOX-stencil layout would reserve 27 and fault in four times the memory).
+  PetscInt nloc;
+  VecGetLocalSize(diag_, &nloc);
+  MatCreateAIJ(grid.decomposition().comm(), nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE, 7, nullptr, 6, nullptr, &L_);
+  ISLocalToGlobalMapping l2g;
+  DMGetLocalToGlobalMapping(dm1_, &l2g);
+  MatSetLocalToGlobalMapping(L_, l2g, l2g);
+  PetscInt starts[3], dims[3];
+  DMDAGetGhostCorners(dm1_, &starts[0], &starts[1], &starts[2], &dims[0], &dims[1], &dims[2]);
+  MatSetStencil(L_, 3, dims, starts, 1); // as DMCreateMatrix does, for MatSetValuesStencil
   KSPCreate(grid.decomposition().comm(), &inner_);
   KSPSetOptionsPrefix(inner_, "pressure_");
   KSPSetType(inner_, KSPPREONLY);
