@@ -167,23 +167,36 @@ StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProper
   const PetscInt nloc = rend - rstart;
   dnnz_.assign(nloc, 0);
   onnz_.assign(nloc, 0);
+  termStart_.assign(nloc + 1, 0);
+  rowLength_.assign(nloc, 0);
+  rowStart_ = rstart;
   struct Counter {
     ISLocalToGlobalMapping l2g;
     PetscInt rstart, rend;
     std::vector<PetscInt> &d, &o;
-    std::vector<PetscInt> g;
+    std::vector<unsigned char> &slot;
+    std::vector<PetscInt> &start, &length;
+    std::vector<PetscInt> raw, g;
     std::vector<PetscInt> urows, prows;
+    PetscInt next = 0; // rows arrive in owned (global) order
     void row(PetscInt lrow, int comp, Row &r) {
       PetscInt grow;
       ISLocalToGlobalMappingApply(l2g, 1, &lrow, &grow);
-      g.resize(r.cols.size());
-      ISLocalToGlobalMappingApply(l2g, (PetscInt)r.cols.size(), r.cols.data(), g.data());
+      raw.resize(r.cols.size());
+      ISLocalToGlobalMappingApply(l2g, (PetscInt)r.cols.size(), r.cols.data(), raw.data());
+      g = raw;
       std::sort(g.begin(), g.end());
       g.erase(std::unique(g.begin(), g.end()), g.end());
-      for (PetscInt c : g) (c >= rstart && c < rend ? d : o)[grow - rstart]++;
+      if (g.size() > 255) throw std::logic_error("StaggeredAssembler: more than 255 columns in a row");
+      const PetscInt off = grow - rstart;
+      if (off != next++) throw std::logic_error("StaggeredAssembler: rows not emitted in owned order");
+      for (PetscInt c : g) (c >= rstart && c < rend ? d : o)[off]++;
+      length[off] = (PetscInt)g.size();
+      for (PetscInt c : raw) slot.push_back((unsigned char)(std::lower_bound(g.begin(), g.end(), c) - g.begin()));
+      start[off + 1] = (PetscInt)slot.size();
       (comp < 3 ? urows : prows).push_back(grow);
     }
-  } counter{l2g, rstart, rend, dnnz_, onnz_, {}, {}, {}};
+  } counter{l2g, rstart, rend, dnnz_, onnz_, termSlot_, termStart_, rowLength_, {}, {}, {}, {}};
   Vec medLocal;
   Vec medGlobal;
   DM mdm = grid_.createCompatible(kMediumDof);
@@ -194,6 +207,8 @@ StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProper
   AssemblyState st;
   st.mediumLocal = medLocal;
   emit(counter, st);
+  termSlot_.shrink_to_fit();
+  for (PetscInt n : rowLength_) patternNonzeros_ += n;
   VecDestroy(&medLocal);
   VecDestroy(&medGlobal);
   DMDestroy(&mdm);
@@ -229,10 +244,26 @@ void StaggeredAssembler::assemble(Mat A, Vec b, const AssemblyState &s) const {
     Mat A;
     PetscScalar *b;
     PetscInt gs[3], gm[3], os[3], om[3];
+    const StaggeredAssembler *self = nullptr; // non-null: the pattern exists, write whole rows
     std::vector<std::pair<PetscInt, PetscScalar>> merged;
     std::vector<PetscInt> mc;
     std::vector<PetscScalar> mv;
     void row(PetscInt lrow, int comp, Row &r) {
+      // Local (ghosted) cell index -> owned offset in the global array.
+      PetscInt cell = lrow / 4;
+      PetscInt i = cell % gm[0] + gs[0], j = (cell / gm[0]) % gm[1] + gs[1], k = cell / (gm[0] * gm[1]) + gs[2];
+      const PetscInt off = (((k - os[2]) * om[1] + (j - os[1])) * om[0] + (i - os[0])) * 4 + comp;
+      b[off] = r.rhs;
+      if (self) {
+        const PetscInt t0 = self->termStart_[off];
+        if (self->termStart_[off + 1] - t0 != (PetscInt)r.vals.size())
+          throw std::logic_error("StaggeredAssembler: a row emitted other terms than its pattern");
+        mv.assign(self->rowLength_[off], 0.0);
+        const unsigned char *slot = self->termSlot_.data() + t0;
+        for (size_t e = 0; e < r.vals.size(); ++e) mv[slot[e]] += r.vals[e];
+        MatSetValuesRow(A, self->rowStart_ + off, mv.data());
+        return;
+      }
       // Merge repeated columns and set the row sorted, once: cheaper for AIJ.
       merged.clear();
       for (size_t e = 0; e < r.cols.size(); ++e) merged.emplace_back(r.cols[e], r.vals[e]);
@@ -246,16 +277,21 @@ void StaggeredAssembler::assemble(Mat A, Vec b, const AssemblyState &s) const {
       // ADD, not INSERT: two local (ghost) columns can be one global column,
       // e.g. both periodic neighbours when a direction has two cells.
       MatSetValuesLocal(A, 1, &lrow, (PetscInt)mc.size(), mc.data(), mv.data(), ADD_VALUES);
-      // Local (ghosted) cell index -> owned offset in the global array.
-      PetscInt cell = lrow / 4;
-      PetscInt i = cell % gm[0] + gs[0], j = (cell / gm[0]) % gm[1] + gs[1], k = cell / (gm[0] * gm[1]) + gs[2];
-      b[(((k - os[2]) * om[1] + (j - os[1])) * om[0] + (i - os[0])) * 4 + comp] = r.rhs;
     }
   } w;
   w.A = A;
   DMDAGetGhostCorners(grid_.dm(), &w.gs[0], &w.gs[1], &w.gs[2], &w.gm[0], &w.gm[1], &w.gm[2]);
   DMDAGetCorners(grid_.dm(), &w.os[0], &w.os[1], &w.os[2], &w.om[0], &w.om[1], &w.om[2]);
-  MatZeroEntries(A);
+  // After the first assembly A holds exactly the symbolic pass's pattern (every
+  // column is set, zeros included); check that before trusting the row slots.
+  PetscBool assembled = PETSC_FALSE;
+  MatAssembled(A, &assembled);
+  if (assembled) {
+    MatInfo info;
+    MatGetInfo(A, MAT_LOCAL, &info);
+    if ((PetscInt)info.nz_used == patternNonzeros_) w.self = this;
+  }
+  if (!w.self) MatZeroEntries(A);
   VecGetArray(b, &w.b);
   emit(w, s);
   VecRestoreArray(b, &w.b);

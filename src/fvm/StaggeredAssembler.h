@@ -47,6 +47,13 @@ private:
   FluidProperties fluid_;
   FlowBoundary bc_;
   std::vector<PetscInt> dnnz_, onnz_;
+  // Where each emitted term lands in its row once the pattern exists: row r's terms
+  // are termSlot_[termStart_[r] .. termStart_[r+1]), each an index into the row's
+  // sorted global columns (rowLength_[r] of them), so re-assembly writes whole rows
+  // with MatSetValuesRow instead of sorting and searching per entry.
+  std::vector<unsigned char> termSlot_;
+  std::vector<PetscInt> termStart_, rowLength_;
+  PetscInt rowStart_ = 0, patternNonzeros_ = 0;
   IS isU_ = nullptr, isP_ = nullptr;
 };
 
