@@ -1,5 +1,6 @@
 #include "app/FluidOptions.h"
 #include "app/Output.h"
+#include <cstdio>
 #include <cstdlib>
 
 namespace app {
@@ -86,6 +87,11 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
   solver.brinkmanSchur = schur == "brinkman";
   solver.schurConvectionWeight = opt.real("-flow_schur_convection_weight", 1.0, "",
                                           "weight of rho n |u|/h in the Brinkman Schur preconditioner", 0.0);
+  solver.jacobiDominance =
+      opt.real("-flow_velocity_jacobi_ratio", 0.5, "",
+               "velocity block: point Jacobi instead of AMG when every velocity row's off-diagonal sum is below "
+               "this fraction of its diagonal (Darcy-dominated flow); 0: always AMG; -velocity_pc_type wins",
+               0.0, 1.0);
   if (opt.helpOnly()) return;
   // A geometric pressure multigrid must be able to halve every direction per level.
   char pc[64] = "";
@@ -103,6 +109,16 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
     if (!solver.brinkmanSchur)
       throw InputError("-pressure_pc_type mg needs -flow_schur brinkman (selfp has no grid hierarchy)");
   }
+}
+
+std::string velocityBlockLine(const fvm::FlowSolver &solver) {
+  char buf[200];
+  if (solver.velocityOffDiagonal() < 0)
+    std::snprintf(buf, sizeof buf, "  velocity block: %s (-velocity_pc_type)\n", solver.velocityPreconditioner().c_str());
+  else
+    std::snprintf(buf, sizeof buf, "  velocity block: %s (largest off-diagonal/diagonal ratio %.3g; Jacobi below "
+                  "-flow_velocity_jacobi_ratio)\n", solver.velocityPreconditioner().c_str(), solver.velocityOffDiagonal());
+  return buf;
 }
 
 void writeFluidFields(MPI_Comm comm, const std::string &dir, const mesh::Grid &grid, const fvm::FlowSolver &solver,

@@ -1,4 +1,5 @@
 #include "fvm/FlowSolver.h"
+#include <petsc/private/petscimpl.h> // PetscObjectStateGet: public in later PETSc, private header in 3.18
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -73,9 +74,7 @@ void FlowSolver::configureKsp() {
   setOptionDefault("-flow_pc_fieldsplit_type", "schur");
   setOptionDefault("-flow_pc_fieldsplit_schur_fact_type", "upper");
   setOptionDefault("-flow_pc_fieldsplit_schur_precondition", "selfp");
-  setOptionDefault("-velocity_ksp_type", "preonly");
-  setOptionDefault("-velocity_pc_type", "hypre");
-  setHypreDefaults("-velocity_");
+  setOptionDefault("-velocity_ksp_type", "preonly"); // its PC is chosen at the first set-up
   if (!schur_) { // with the Brinkman Schur PC, -pressure_ steers its inner solve (defaults set there)
     setOptionDefault("-pressure_ksp_type", "preonly");
     setOptionDefault("-pressure_pc_type", "hypre");
@@ -116,6 +115,49 @@ double FlowSolver::cflStep(double dtMax) const {
   return rate > 0 ? std::min(dtMax, set_.cfl / rate) : dtMax;
 }
 
+double FlowSolver::velocityOffDiagonalRatio() const {
+  const PetscInt *rows;
+  PetscInt n;
+  ISGetLocalSize(asm_.velocityRows(), &n);
+  ISGetIndices(asm_.velocityRows(), &rows);
+  double worst = 0;
+  for (PetscInt r = 0; r < n; ++r) {
+    PetscInt nc;
+    const PetscInt *cols;
+    const PetscScalar *vals;
+    MatGetRow(A_, rows[r], &nc, &cols, &vals);
+    double diag = 0, off = 0;
+    for (PetscInt e = 0; e < nc; ++e) {
+      if (cols[e] % 4 == 3) continue; // a pressure column: not in the velocity block
+      (cols[e] == rows[r] ? diag : off) += std::fabs(vals[e]);
+    }
+    MatRestoreRow(A_, rows[r], &nc, &cols, &vals);
+    worst = std::max(worst, diag > 0 ? off / diag : 1e300);
+  }
+  ISRestoreIndices(asm_.velocityRows(), &rows);
+  double all = worst;
+  MPI_Allreduce(&worst, &all, 1, MPI_DOUBLE, MPI_MAX, grid_.decomposition().comm());
+  return all;
+}
+
+// Where the exchange term dominates every velocity row (bench C: off-diagonal sum
+// 0.21 of the diagonal), point Jacobi is a spectrally equivalent velocity
+// preconditioner at a fraction of AMG's set-up and cycle cost; anywhere clear fluid
+// or a wall layer makes the viscous part matter, AMG is needed.
+void FlowSolver::chooseVelocityPreconditioner() {
+  PetscBool given = PETSC_FALSE;
+  PetscOptionsHasName(nullptr, nullptr, "-velocity_pc_type", &given);
+  if (!given) {
+    velocityRatio_ = velocityOffDiagonalRatio();
+    const bool jacobi = set_.jacobiDominance > 0 && velocityRatio_ < set_.jacobiDominance;
+    PetscOptionsSetValue(nullptr, "-velocity_pc_type", jacobi ? "jacobi" : "hypre");
+  }
+  char type[64] = "";
+  PetscOptionsGetString(nullptr, nullptr, "-velocity_pc_type", type, sizeof type, nullptr);
+  velocityPc_ = type;
+  setHypreDefaults("-velocity_");
+}
+
 void FlowSolver::setupKsp(double dt) {
   KSPSetOperators(ksp_, A_, A_);
   // Keep the preconditioner across Picard iterations and time steps while it
@@ -136,6 +178,7 @@ void FlowSolver::setupKsp(double dt) {
   PC pc;
   KSPGetPC(ksp_, &pc);
   if (schur_) PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_USER, schur_->operatorL());
+  chooseVelocityPreconditioner();
   KSPSetUp(ksp_);
   PCType t;
   PCGetType(pc, &t);
@@ -162,13 +205,25 @@ void FlowSolver::setupKsp(double dt) {
   kspReady_ = true;
 }
 
+void FlowSolver::assemble(Medium &medium, double dt) {
+  PetscObjectState ms, xs;
+  PetscObjectStateGet((PetscObject)medium.global(), &ms);
+  PetscObjectStateGet((PetscObject)x_, &xs);
+  if (dt == 0 && ms == assembledMedium_ && xs == assembledState_) return; // A and b are still those of this state
+  DMGlobalToLocal(medium.dm(), medium.global(), INSERT_VALUES, medLocal_);
+  DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, xLocal_);
+  AssemblyState st{medLocal_, xLocal_, dt > 0 ? oldLocal_ : nullptr, dt};
+  PetscLogEventBegin(events().assemble, 0, 0, 0, 0);
+  asm_.assemble(A_, b_, st);
+  PetscLogEventEnd(events().assemble, 0, 0, 0, 0);
+  assembledMedium_ = dt == 0 ? ms : -1;
+  assembledState_ = dt == 0 ? xs : -1;
+}
+
 void FlowSolver::prepare(Medium &medium) {
   if (!medLocal_) DMCreateLocalVector(medium.dm(), &medLocal_);
   if (update_) update_(x_, medium);
-  DMGlobalToLocal(medium.dm(), medium.global(), INSERT_VALUES, medLocal_);
-  DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, xLocal_);
-  AssemblyState st{medLocal_, xLocal_, nullptr, 0.0};
-  asm_.assemble(A_, b_, st);
+  assemble(medium, 0.0);
   setupKsp(0.0);
 }
 
@@ -182,12 +237,7 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
   const bool linear = !(asm_.fluid().convection && asm_.fluid().density > 0) && !update_;
   for (int it = 0;; ++it) {
     if (update_) update_(x_, medium);
-    DMGlobalToLocal(medium.dm(), medium.global(), INSERT_VALUES, medLocal_);
-    DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, xLocal_);
-    AssemblyState st{medLocal_, xLocal_, dt > 0 ? oldLocal_ : nullptr, dt};
-    PetscLogEventBegin(events().assemble, 0, 0, 0, 0);
-    asm_.assemble(A_, b_, st);
-    PetscLogEventEnd(events().assemble, 0, 0, 0, 0);
+    assemble(medium, dt);
     PetscReal bnorm, rnorm;
     VecNorm(b_, NORM_2, &bnorm);
     MatMult(A_, x_, r_);

@@ -27,6 +27,10 @@ struct SolverSettings {
   bool brinkmanSchur = true;  // Cahouet-Chabard Schur preconditioner (false: PETSc's selfp)
   double schurConvectionWeight = 1.0; // Oseen term rho n |u|/h added to beta' in the Schur preconditioner
   bool reusePreconditioner = true; // keep it across Picard iterations / steps while iterations stay low
+  // Velocity block: point Jacobi instead of AMG when every velocity row's off-diagonal
+  // sum is below this fraction of its diagonal (Darcy-dominated everywhere); 0: always AMG.
+  // -velocity_pc_type, if given, wins.
+  double jacobiDominance = 0.5;
 };
 
 struct SolveReport {
@@ -75,11 +79,21 @@ public:
   const StaggeredAssembler &assembler() const { return asm_; }
   KSP ksp() const { return ksp_; }
   int preconditionerBuilds() const { return rebuilds_; }
+  // The velocity block's PC type chosen at set-up, and the off-diagonal ratio measured
+  // for the choice (-1 if -velocity_pc_type was given).
+  const std::string &velocityPreconditioner() const { return velocityPc_; }
+  double velocityOffDiagonal() const { return velocityRatio_; }
 
 private:
   SolveReport solve(Medium &medium, double dt);
   void configureKsp();
   void setupKsp(double dt);
+  // Assemble A and b at the current state unless neither the medium nor the iterate
+  // changed since the last steady assembly (PETSc object states tell).
+  void assemble(Medium &medium, double dt);
+  // max over owned velocity rows of sum_j!=i |a_ij| / |a_ii| (collective).
+  double velocityOffDiagonalRatio() const;
+  void chooseVelocityPreconditioner();
   const mesh::Grid &grid_;
   StaggeredAssembler asm_;
   SolverSettings set_;
@@ -90,6 +104,9 @@ private:
   std::unique_ptr<BrinkmanSchur> schur_;
   bool kspReady_ = false;
   int lastIts_ = -1, itsAtRebuild_ = -1, rebuilds_ = 0;
+  std::string velocityPc_;
+  double velocityRatio_ = -1;
+  PetscObjectState assembledMedium_ = -1, assembledState_ = -1; // object states at the last steady assembly
   MediumUpdate update_;
   Monitor monitor_;
 };

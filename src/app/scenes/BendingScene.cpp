@@ -217,6 +217,7 @@ public:
     PetscLogStagePush(ctx.effects.stage("flow"));
     solver_->prepare(*medium_);
     PetscLogStagePop();
+    ctx.say("%s", velocityBlockLine(*solver_).c_str());
   }
 
   bool run(RunContext &ctx, Json &s, std::string &failure) override {

@@ -22,6 +22,7 @@ void ZoneFlow::setup(RunContext &ctx) {
   PetscLogStagePush(ctx.effects.stage("flow"));
   solver_->prepare(*medium_);
   PetscLogStagePop();
+  ctx.say("%s", velocityBlockLine(*solver_).c_str());
 }
 
 void ZoneFlow::buildMedium(RunContext &ctx) {
@@ -110,6 +111,7 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
       .set("inlet_pressure_Pa", fvm::inletPressure(pm))
       .set("picard_iterations", rep.picardIterations)
       .set("linear_iterations", rep.linearIterations)
+      .set("velocity_preconditioner", solver_->velocityPreconditioner())
       .set("flow_residual", rep.residual)
       .set("max_divergence_per_s", div)
       .set("superficial_velocity", set_.inletVelocity)
