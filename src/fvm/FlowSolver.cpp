@@ -32,10 +32,11 @@ void setOptionDefault(const char *name, const char *value) {
 
 // 3D-tuned BoomerAMG (HMIS coarsening, ext+i interpolation, aggressive first
 // level): about 3x cheaper per cycle than hypre's 2D-oriented defaults here.
-void setHypreDefaults(const std::string &prefix) {
+void setHypreDefaults(const std::string &prefix, const std::string &defaultType) {
   const char *kv[][2] = {{"strong_threshold", "0.5"}, {"coarsen_type", "HMIS"}, {"interp_type", "ext+i"},
                          {"P_max", "4"}, {"agg_nl", "1"}};
-  char type[64] = "hypre";
+  char type[64];
+  std::snprintf(type, sizeof type, "%s", defaultType.c_str());
   PetscBool set = PETSC_FALSE;
   PetscOptionsGetString(nullptr, nullptr, (prefix + "pc_type").c_str(), type, sizeof type, &set);
   if (std::string(type) != "hypre") return; // never leave unused options behind
@@ -144,18 +145,20 @@ double FlowSolver::velocityOffDiagonalRatio() const {
 // 0.21 of the diagonal), point Jacobi is a spectrally equivalent velocity
 // preconditioner at a fraction of AMG's set-up and cycle cost; anywhere clear fluid
 // or a wall layer makes the viscous part matter, AMG is needed.
+// Chosen per solver, not written to the options database, so a second solver in the
+// same process measures its own matrix.
 void FlowSolver::chooseVelocityPreconditioner() {
-  PetscBool given = PETSC_FALSE;
-  PetscOptionsHasName(nullptr, nullptr, "-velocity_pc_type", &given);
-  if (!given) {
-    velocityRatio_ = velocityOffDiagonalRatio();
-    const bool jacobi = set_.jacobiDominance > 0 && velocityRatio_ < set_.jacobiDominance;
-    PetscOptionsSetValue(nullptr, "-velocity_pc_type", jacobi ? "jacobi" : "hypre");
-  }
   char type[64] = "";
-  PetscOptionsGetString(nullptr, nullptr, "-velocity_pc_type", type, sizeof type, nullptr);
-  velocityPc_ = type;
-  setHypreDefaults("-velocity_");
+  PetscBool given = PETSC_FALSE;
+  PetscOptionsGetString(nullptr, nullptr, "-velocity_pc_type", type, sizeof type, &given);
+  if (given) {
+    velocityPc_ = type;
+    velocityRatio_ = -1;
+  } else {
+    velocityRatio_ = velocityOffDiagonalRatio();
+    velocityPc_ = set_.jacobiDominance > 0 && velocityRatio_ < set_.jacobiDominance ? "jacobi" : "hypre";
+  }
+  setHypreDefaults("-velocity_", velocityPc_);
 }
 
 void FlowSolver::setupKsp(double dt) {
@@ -191,6 +194,9 @@ void FlowSolver::setupKsp(double dt) {
     if (n == 2) {
       KSPSetOptionsPrefix(sub[0], "velocity_");
       KSPSetOptionsPrefix(sub[1], schur_ ? "schur_" : "pressure_");
+      PC vpc;
+      KSPGetPC(sub[0], &vpc);
+      PCSetType(vpc, velocityPc_.c_str()); // -velocity_pc_type, if given, is applied next
       KSPSetFromOptions(sub[0]);
       KSPSetFromOptions(sub[1]);
       if (schur_) {

@@ -44,8 +44,9 @@ struct SolveReport {
 
 // Set an option unless the user gave it (users always win).
 void setOptionDefault(const char *name, const char *value);
-// Tuned BoomerAMG defaults for an options prefix such as "-velocity_" (only if its PC is hypre).
-void setHypreDefaults(const std::string &prefix);
+// Tuned BoomerAMG defaults for an options prefix such as "-velocity_" (only if its PC,
+// given as <prefix>pc_type or else defaultType, is hypre).
+void setHypreDefaults(const std::string &prefix, const std::string &defaultType = "hypre");
 
 class FlowSolver {
 public:
