@@ -66,6 +66,8 @@ FlowSolver::~FlowSolver() {
   VecDestroy(&xLocal_);
   VecDestroy(&oldLocal_);
   VecDestroy(&medLocal_);
+  VecDestroy(&plug_);
+  VecDestroy(&plugLocal_);
 }
 
 void FlowSolver::configureKsp() {
@@ -218,12 +220,46 @@ void FlowSolver::assemble(Medium &medium, double dt) {
   if (dt == 0 && ms == assembledMedium_ && xs == assembledState_) return; // A and b are still those of this state
   DMGlobalToLocal(medium.dm(), medium.global(), INSERT_VALUES, medLocal_);
   DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, xLocal_);
-  AssemblyState st{medLocal_, xLocal_, dt > 0 ? oldLocal_ : nullptr, dt};
+  Vec iterate = xLocal_;
+  PetscReal xmax = 1;
+  if (dt == 0 && asm_.fluid().convection && asm_.fluid().density > 0) VecNorm(x_, NORM_INFINITY, &xmax);
+  if (xmax == 0) iterate = plugFlowLocal(); // a steady solve from rest
+  AssemblyState st{medLocal_, iterate, dt > 0 ? oldLocal_ : nullptr, dt};
   PetscLogEventBegin(events().assemble, 0, 0, 0, 0);
   asm_.assemble(A_, b_, st);
   PetscLogEventEnd(events().assemble, 0, 0, 0, 0);
   assembledMedium_ = dt == 0 ? ms : -1;
   assembledState_ = dt == 0 ? xs : -1;
+}
+
+// Linearising convection about rest drops the momentum the inlet brings in, and the
+// first Picard step then only reaches the Stokes solution (bench C: residual 0.2
+// after it). Linearising about the inlet's plug flow, u = U_inlet(y, z) / n_face,
+// keeps it; the solve itself still starts from rest.
+Vec FlowSolver::plugFlowLocal() {
+  if (!plug_) {
+    DMCreateGlobalVector(grid_.dm(), &plug_);
+    DMCreateLocalVector(grid_.dm(), &plugLocal_);
+  }
+  PetscScalar ****u;
+  const PetscScalar ****m;
+  DM mdm;
+  VecGetDM(medLocal_, &mdm);
+  DMDAVecGetArrayDOF(grid_.dm(), plug_, &u);
+  DMDAVecGetArrayDOFRead(mdm, medLocal_, &m);
+  const mesh::Int3 s = grid_.ownedStart(), c = grid_.ownedCount();
+  const PetscInt nx = grid_.cells()[0];
+  for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
+    for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
+      for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
+        const double nf = i + 1 < nx ? 0.5 * (m[k][j][i][kN] + m[k][j][i + 1][kN]) : m[k][j][i][kN];
+        u[k][j][i][0] = asm_.inletVelocity(j, k, nf);
+        u[k][j][i][1] = u[k][j][i][2] = u[k][j][i][3] = 0;
+      }
+  DMDAVecRestoreArrayDOFRead(mdm, medLocal_, &m);
+  DMDAVecRestoreArrayDOF(grid_.dm(), plug_, &u);
+  DMGlobalToLocal(grid_.dm(), plug_, INSERT_VALUES, plugLocal_);
+  return plugLocal_;
 }
 
 void FlowSolver::prepare(Medium &medium) {

@@ -95,12 +95,16 @@ private:
   // max over owned velocity rows of sum_j!=i |a_ij| / |a_ii| (collective).
   double velocityOffDiagonalRatio() const;
   void chooseVelocityPreconditioner();
+  // The inlet's plug flow (u = U_inlet / n on every x-face), ghosted: the state a steady
+  // solve from rest linearises convection about.
+  Vec plugFlowLocal();
   const mesh::Grid &grid_;
   StaggeredAssembler asm_;
   SolverSettings set_;
   Mat A_ = nullptr;
   Vec x_ = nullptr, b_ = nullptr, r_ = nullptr;
   Vec xLocal_ = nullptr, oldLocal_ = nullptr, medLocal_ = nullptr;
+  Vec plug_ = nullptr, plugLocal_ = nullptr;
   KSP ksp_ = nullptr;
   std::unique_ptr<BrinkmanSchur> schur_;
   bool kspReady_ = false;
