@@ -71,7 +71,18 @@ FlowSolver::~FlowSolver() {
 }
 
 void FlowSolver::configureKsp() {
-  setOptionDefault("-flow_ksp_type", "fgmres");
+  // With the default inner solves (preonly: one AMG cycle, Jacobi, one Schur
+  // application) the preconditioner is a fixed linear operator, so right-preconditioned
+  // GMRES suffices and stores half of FGMRES's vectors (bench C: 0.3-0.4 s of first-touch
+  // page faults and orthogonalisation). An inner Krylov method makes it vary: FGMRES.
+  auto innerKrylov = [](const char *name) {
+    char t[64] = "preonly";
+    PetscOptionsGetString(nullptr, nullptr, name, t, sizeof t, nullptr);
+    return std::string(t) != "preonly";
+  };
+  const bool variable = innerKrylov("-velocity_ksp_type") || innerKrylov("-pressure_ksp_type");
+  setOptionDefault("-flow_ksp_type", variable ? "fgmres" : "gmres");
+  setOptionDefault("-flow_ksp_pc_side", "right");
   setOptionDefault("-flow_ksp_gmres_restart", "200");
   setOptionDefault("-flow_pc_type", "fieldsplit");
   setOptionDefault("-flow_pc_fieldsplit_type", "schur");

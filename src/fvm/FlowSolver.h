@@ -1,7 +1,8 @@
 #pragma once
 // Solves the staggered volume-averaged Navier-Stokes system, steady (Picard on
 // convection and any velocity-dependent exchange, no time marching) or one
-// implicit time step at a time. Linear systems: FGMRES on the saddle point,
+// implicit time step at a time. Linear systems: right-preconditioned GMRES (FGMRES
+// if an inner solve is a Krylov method) on the saddle point,
 // preconditioned by a Schur-complement field split whose velocity and pressure
 // blocks are algebraic multigrid (hypre BoomerAMG) by default.
 //
