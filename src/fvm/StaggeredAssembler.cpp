@@ -165,38 +165,36 @@ StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProper
     DMRestoreGlobalVector(grid_.dm(), &v);
   }
   const PetscInt nloc = rend - rstart;
-  dnnz_.assign(nloc, 0);
-  onnz_.assign(nloc, 0);
   termStart_.assign(nloc + 1, 0);
-  rowLength_.assign(nloc, 0);
+  patternStart_.assign(nloc + 1, 0);
   rowStart_ = rstart;
+  const PetscInt *globalOf; // local (ghosted) index -> global index
+  ISLocalToGlobalMappingGetIndices(l2g, &globalOf);
   struct Counter {
-    ISLocalToGlobalMapping l2g;
-    PetscInt rstart, rend;
-    std::vector<PetscInt> &d, &o;
+    const PetscInt *globalOf;
+    PetscInt rstart;
     std::vector<unsigned char> &slot;
-    std::vector<PetscInt> &start, &length;
+    std::vector<PetscInt> &start, &colStart, &cols;
     std::vector<PetscInt> raw, g;
     std::vector<PetscInt> urows, prows;
     PetscInt next = 0; // rows arrive in owned (global) order
     void row(PetscInt lrow, int comp, Row &r) {
-      PetscInt grow;
-      ISLocalToGlobalMappingApply(l2g, 1, &lrow, &grow);
+      const PetscInt grow = globalOf[lrow];
       raw.resize(r.cols.size());
-      ISLocalToGlobalMappingApply(l2g, (PetscInt)r.cols.size(), r.cols.data(), raw.data());
+      for (size_t t = 0; t < raw.size(); ++t) raw[t] = globalOf[r.cols[t]];
       g = raw;
       std::sort(g.begin(), g.end());
       g.erase(std::unique(g.begin(), g.end()), g.end());
       if (g.size() > 255) throw std::logic_error("StaggeredAssembler: more than 255 columns in a row");
       const PetscInt off = grow - rstart;
       if (off != next++) throw std::logic_error("StaggeredAssembler: rows not emitted in owned order");
-      for (PetscInt c : g) (c >= rstart && c < rend ? d : o)[off]++;
-      length[off] = (PetscInt)g.size();
+      cols.insert(cols.end(), g.begin(), g.end());
+      colStart[off + 1] = (PetscInt)cols.size();
       for (PetscInt c : raw) slot.push_back((unsigned char)(std::lower_bound(g.begin(), g.end(), c) - g.begin()));
       start[off + 1] = (PetscInt)slot.size();
       (comp < 3 ? urows : prows).push_back(grow);
     }
-  } counter{l2g, rstart, rend, dnnz_, onnz_, termSlot_, termStart_, rowLength_, {}, {}, {}, {}};
+  } counter{globalOf, rstart, termSlot_, termStart_, patternStart_, patternCols_, {}, {}, {}, {}};
   Vec medLocal;
   Vec medGlobal;
   DM mdm = grid_.createCompatible(kMediumDof);
@@ -207,8 +205,9 @@ StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProper
   AssemblyState st;
   st.mediumLocal = medLocal;
   emit(counter, st);
+  ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf);
   termSlot_.shrink_to_fit();
-  for (PetscInt n : rowLength_) patternNonzeros_ += n;
+  patternCols_.shrink_to_fit();
   VecDestroy(&medLocal);
   VecDestroy(&medGlobal);
   DMDestroy(&mdm);
@@ -224,17 +223,16 @@ StaggeredAssembler::~StaggeredAssembler() {
   ISDestroy(&isP_);
 }
 
+// The pattern goes in as CSR, so the matrix is assembled (values zero) from the start
+// and every assembly writes whole rows.
 Mat StaggeredAssembler::createMatrix() const {
   Mat A;
-  MPI_Comm comm = grid_.decomposition().comm();
-  MatCreate(comm, &A);
-  MatSetSizes(A, (PetscInt)dnnz_.size(), (PetscInt)dnnz_.size(), PETSC_DETERMINE, PETSC_DETERMINE);
+  const PetscInt nloc = (PetscInt)patternStart_.size() - 1;
+  MatCreate(grid_.decomposition().comm(), &A);
+  MatSetSizes(A, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE);
   MatSetType(A, MATAIJ);
-  MatSeqAIJSetPreallocation(A, 0, dnnz_.data());
-  MatMPIAIJSetPreallocation(A, 0, dnnz_.data(), 0, onnz_.data());
-  ISLocalToGlobalMapping l2g;
-  DMGetLocalToGlobalMapping(grid_.dm(), &l2g);
-  MatSetLocalToGlobalMapping(A, l2g, l2g);
+  MatSeqAIJSetPreallocationCSR(A, patternStart_.data(), patternCols_.data(), nullptr);
+  MatMPIAIJSetPreallocationCSR(A, patternStart_.data(), patternCols_.data(), nullptr);
   MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);
   return A;
 }
@@ -244,54 +242,27 @@ void StaggeredAssembler::assemble(Mat A, Vec b, const AssemblyState &s) const {
     Mat A;
     PetscScalar *b;
     PetscInt gs[3], gm[3], os[3], om[3];
-    const StaggeredAssembler *self = nullptr; // non-null: the pattern exists, write whole rows
-    std::vector<std::pair<PetscInt, PetscScalar>> merged;
-    std::vector<PetscInt> mc;
-    std::vector<PetscScalar> mv;
+    const StaggeredAssembler &self;
+    std::vector<PetscScalar> vals;
     void row(PetscInt lrow, int comp, Row &r) {
       // Local (ghosted) cell index -> owned offset in the global array.
       PetscInt cell = lrow / 4;
       PetscInt i = cell % gm[0] + gs[0], j = (cell / gm[0]) % gm[1] + gs[1], k = cell / (gm[0] * gm[1]) + gs[2];
       const PetscInt off = (((k - os[2]) * om[1] + (j - os[1])) * om[0] + (i - os[0])) * 4 + comp;
       b[off] = r.rhs;
-      if (self) {
-        const PetscInt t0 = self->termStart_[off];
-        if (self->termStart_[off + 1] - t0 != (PetscInt)r.vals.size())
-          throw std::logic_error("StaggeredAssembler: a row emitted other terms than its pattern");
-        mv.assign(self->rowLength_[off], 0.0);
-        const unsigned char *slot = self->termSlot_.data() + t0;
-        for (size_t e = 0; e < r.vals.size(); ++e) mv[slot[e]] += r.vals[e];
-        MatSetValuesRow(A, self->rowStart_ + off, mv.data());
-        return;
-      }
-      // Merge repeated columns and set the row sorted, once: cheaper for AIJ.
-      merged.clear();
-      for (size_t e = 0; e < r.cols.size(); ++e) merged.emplace_back(r.cols[e], r.vals[e]);
-      std::sort(merged.begin(), merged.end(), [](auto &a, auto &b) { return a.first < b.first; });
-      mc.clear();
-      mv.clear();
-      for (auto &e : merged) {
-        if (!mc.empty() && mc.back() == e.first) mv.back() += e.second;
-        else mc.push_back(e.first), mv.push_back(e.second);
-      }
-      // ADD, not INSERT: two local (ghost) columns can be one global column,
-      // e.g. both periodic neighbours when a direction has two cells.
-      MatSetValuesLocal(A, 1, &lrow, (PetscInt)mc.size(), mc.data(), mv.data(), ADD_VALUES);
+      const PetscInt t0 = self.termStart_[off];
+      if (self.termStart_[off + 1] - t0 != (PetscInt)r.vals.size())
+        throw std::logic_error("StaggeredAssembler: a row emitted other terms than its pattern");
+      // Terms sharing a global column add up (e.g. both periodic neighbours when a
+      // direction has two cells); the row is then written whole, in column order.
+      vals.assign(self.patternStart_[off + 1] - self.patternStart_[off], 0.0);
+      const unsigned char *slot = self.termSlot_.data() + t0;
+      for (size_t e = 0; e < r.vals.size(); ++e) vals[slot[e]] += r.vals[e];
+      MatSetValuesRow(A, self.rowStart_ + off, vals.data());
     }
-  } w;
-  w.A = A;
+  } w{A, nullptr, {}, {}, {}, {}, *this, {}};
   DMDAGetGhostCorners(grid_.dm(), &w.gs[0], &w.gs[1], &w.gs[2], &w.gm[0], &w.gm[1], &w.gm[2]);
   DMDAGetCorners(grid_.dm(), &w.os[0], &w.os[1], &w.os[2], &w.om[0], &w.om[1], &w.om[2]);
-  // After the first assembly A holds exactly the symbolic pass's pattern (every
-  // column is set, zeros included); check that before trusting the row slots.
-  PetscBool assembled = PETSC_FALSE;
-  MatAssembled(A, &assembled);
-  if (assembled) {
-    MatInfo info;
-    MatGetInfo(A, MAT_LOCAL, &info);
-    if ((PetscInt)info.nz_used == patternNonzeros_) w.self = this;
-  }
-  if (!w.self) MatZeroEntries(A);
   VecGetArray(b, &w.b);
   emit(w, s);
   VecRestoreArray(b, &w.b);

@@ -46,14 +46,14 @@ private:
   const mesh::Grid &grid_;
   FluidProperties fluid_;
   FlowBoundary bc_;
-  std::vector<PetscInt> dnnz_, onnz_;
-  // Where each emitted term lands in its row once the pattern exists: row r's terms
-  // are termSlot_[termStart_[r] .. termStart_[r+1]), each an index into the row's
-  // sorted global columns (rowLength_[r] of them), so re-assembly writes whole rows
-  // with MatSetValuesRow instead of sorting and searching per entry.
+  // The pattern, from the symbolic pass: row r's sorted global columns are
+  // patternCols_[patternStart_[r] .. patternStart_[r+1]), and its emitted terms land in
+  // them at termSlot_[termStart_[r] .. termStart_[r+1]) (indices into that row), so an
+  // assembly accumulates each row and writes it whole with MatSetValuesRow.
+  std::vector<PetscInt> patternStart_, patternCols_;
   std::vector<unsigned char> termSlot_;
-  std::vector<PetscInt> termStart_, rowLength_;
-  PetscInt rowStart_ = 0, patternNonzeros_ = 0;
+  std::vector<PetscInt> termStart_;
+  PetscInt rowStart_ = 0;
   IS isU_ = nullptr, isP_ = nullptr;
 };
 
