@@ -195,6 +195,12 @@ StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProper
       (comp < 3 ? urows : prows).push_back(grow);
     }
   } counter{globalOf, rstart, termSlot_, termStart_, patternStart_, patternCols_, {}, {}, {}, {}};
+  // Reserve beyond the largest rows seen (velocity rows with convection: about 40
+  // terms in 15 columns), so the arrays grow without copies; untouched pages cost nothing.
+  termSlot_.reserve((size_t)nloc * 48);
+  patternCols_.reserve((size_t)nloc * 20);
+  counter.urows.reserve(nloc);
+  counter.prows.reserve(nloc / 4 + 1);
   Vec medLocal;
   Vec medGlobal;
   DM mdm = grid_.createCompatible(kMediumDof);
