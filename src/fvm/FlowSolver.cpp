@@ -175,6 +175,11 @@ void FlowSolver::chooseVelocityPreconditioner() {
 }
 
 void FlowSolver::setupKsp(double dt) {
+  PetscObjectState as;
+  PetscObjectStateGet((PetscObject)A_, &as);
+  if (kspReady_ && as == setupMatrix_ && dt == setupDt_) return; // nothing changed since the last set-up
+  setupMatrix_ = as;
+  setupDt_ = dt;
   KSPSetOperators(ksp_, A_, A_);
   // Keep the preconditioner across Picard iterations and time steps while it
   // still works (operators change little); rebuild when iterations grow.

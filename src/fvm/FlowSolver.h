@@ -112,6 +112,8 @@ private:
   int lastIts_ = -1, itsAtRebuild_ = -1, rebuilds_ = 0;
   std::string velocityPc_;
   double velocityRatio_ = -1;
+  PetscObjectState setupMatrix_ = -1; // A's state at the last preconditioner set-up
+  double setupDt_ = -1;
   PetscObjectState assembledMedium_ = -1, assembledState_ = -1; // object states at the last steady assembly
   MediumUpdate update_;
   Monitor monitor_;
