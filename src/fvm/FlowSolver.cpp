@@ -293,8 +293,6 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
   if (!medLocal_) DMCreateLocalVector(medium.dm(), &medLocal_);
   if (dt > 0) DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, oldLocal_);
   const bool linear = !(asm_.fluid().convection && asm_.fluid().density > 0) && !update_;
-  // Medium state of the last linear solve if it was tight (-flow_linear_rtol), else -1.
-  PetscObjectState tightOn = -1;
   for (int it = 0;; ++it) {
     if (update_) update_(x_, medium);
     assemble(medium, dt);
@@ -311,16 +309,8 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
       return rep;
     }
     if (it > 0 && res < set_.picardRtol) {
-      // Mass conservation (div n U = q) must hold to the linear tolerance, not the
-      // Picard one. The continuity rows do not depend on the iterate, only on the
-      // medium: if the last solve was tight on this medium, they already hold to it.
-      PetscObjectState ms;
-      PetscObjectStateGet((PetscObject)medium.global(), &ms);
-      if (ms == tightOn) {
-        rep.converged = true;
-        return rep;
-      }
-      // Otherwise polish with one tight linear solve on the converged operator.
+      // Polish with one tight linear solve on the converged operator, so mass
+      // conservation (div n U = q) holds to the linear tolerance, not the Picard one.
       KSPSetTolerances(ksp_, set_.linearRtol, 1e-50, PETSC_DEFAULT, set_.linearMaxIt);
       KSPSolve(ksp_, b_, x_);
       PetscInt its;
@@ -347,19 +337,10 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
       return rep;
     }
     setupKsp(dt);
-    // Inexact Picard: each linear solve only needs to beat the nonlinear target. Within
-    // kTightWithin of it, the next step is likely the last: solve it tightly, so no
-    // polishing solve is needed after it (bench C: 54 -> 41 linear iterations).
-    constexpr double kTightWithin = 1e2;
-    const bool tight = !linear && res < kTightWithin * set_.picardRtol;
-    if (tight)
-      KSPSetTolerances(ksp_, set_.linearRtol, 1e-50, PETSC_DEFAULT, set_.linearMaxIt);
-    else if (!linear)
-      KSPSetTolerances(ksp_, std::max(set_.linearRtol, set_.picardLinearRtol), 0.1 * set_.picardRtol * bnorm,
-                       PETSC_DEFAULT, set_.linearMaxIt);
+    // Inexact Picard: each linear solve only needs to beat the nonlinear target.
+    if (!linear) KSPSetTolerances(ksp_, std::max(set_.linearRtol, set_.picardLinearRtol), 0.1 * set_.picardRtol * bnorm, PETSC_DEFAULT,
+                                  set_.linearMaxIt);
     KSPSolve(ksp_, b_, x_);
-    tightOn = -1;
-    if (tight) PetscObjectStateGet((PetscObject)medium.global(), &tightOn);
     KSPConvergedReason reason;
     KSPGetConvergedReason(ksp_, &reason);
     PetscInt its;
