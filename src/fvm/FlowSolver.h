@@ -75,6 +75,7 @@ public:
   double cflStep(double dtMax) const;
   // max over faces of |u|/h (1/s).
   double convectiveRate() const;
+  double convectiveRate(Vec state) const;
 
   Vec state() const { return x_; } // [u v w p] on the staggered DMDA
   const mesh::Grid &grid() const { return grid_; }
@@ -106,6 +107,7 @@ private:
   Vec x_ = nullptr, b_ = nullptr, r_ = nullptr;
   Vec xLocal_ = nullptr, oldLocal_ = nullptr, medLocal_ = nullptr;
   Vec plug_ = nullptr, plugLocal_ = nullptr;
+  Vec linearisedAbout_ = nullptr; // x_ or plug_: what the last assembly linearised convection about
   KSP ksp_ = nullptr;
   std::unique_ptr<BrinkmanSchur> schur_;
   bool kspReady_ = false;
