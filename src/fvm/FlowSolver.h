@@ -3,8 +3,9 @@
 // convection and any velocity-dependent exchange, no time marching) or one
 // implicit time step at a time. Linear systems: right-preconditioned GMRES (FGMRES
 // if an inner solve is a Krylov method) on the saddle point,
-// preconditioned by a Schur-complement field split whose velocity and pressure
-// blocks are algebraic multigrid (hypre BoomerAMG) by default.
+// preconditioned by a Schur-complement field split: velocity block point Jacobi
+// where every row is exchange-dominated, else hypre BoomerAMG; Schur block the
+// Brinkman (Cahouet-Chabard) operator with one hypre cycle by default.
 //
 // Options prefixes: -flow_ (outer KSP), -velocity_ (velocity block), -pressure_
 // (Schur complement block), e.g. -pressure_ksp_monitor, -flow_ksp_rtol.

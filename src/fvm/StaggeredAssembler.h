@@ -30,7 +30,7 @@ public:
   StaggeredAssembler(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc);
   ~StaggeredAssembler();
 
-  // A matrix preallocated with exactly the pattern assemble() fills.
+  // A matrix holding exactly the pattern assemble() fills (values zero, assembled).
   Mat createMatrix() const;
   void assemble(Mat A, Vec b, const AssemblyState &s) const;
   // Row sets of the velocity and pressure unknowns (owned, global numbering).
