@@ -16,11 +16,11 @@ struct FluidSetup {
   void read(OptionReader &opt, const mesh::GridSpec &defGrid);
 };
 
-// Cell-centred velocity, pressure and porosity of the current state to
-// DIR/fields.h5 + fields.xmf (fills `cells` from the state first).
 // One line for the run log: which velocity-block preconditioner the solver chose, and why.
 std::string velocityBlockLine(const fvm::FlowSolver &solver);
 
+// Cell-centred velocity, pressure and porosity of the current state to
+// DIR/fields.h5 + fields.xmf (fills `cells` from the state first).
 void writeFluidFields(MPI_Comm comm, const std::string &dir, const mesh::Grid &grid, const fvm::FlowSolver &solver,
                       const fvm::Medium &medium, fvm::CellFields &cells);
 

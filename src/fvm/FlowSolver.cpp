@@ -122,12 +122,7 @@ double FlowSolver::convectiveRate(Vec state) const {
 double FlowSolver::convectiveRate() const { return convectiveRate(x_); }
 
 double FlowSolver::cflStep(double dtMax) const {
-  double rate = 0;
-  for (int c = 0; c < 3; ++c) {
-    PetscReal m;
-    VecStrideNorm(x_, c, NORM_INFINITY, &m);
-    rate = std::max(rate, m / grid_.h(c));
-  }
+  const double rate = convectiveRate();
   return rate > 0 ? std::min(dtMax, set_.cfl / rate) : dtMax;
 }
 
