@@ -11,6 +11,8 @@ BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &flui
   DMSetMatType(dm1_, MATAIJ);
   DMCreateGlobalVector(dm1_, &diag_);
   VecDuplicate(diag_, &tmp_);
+  VecDuplicate(diag_, &scale_);
+  VecDuplicate(diag_, &unscaled_);
   // L is a 7-point operator: preallocate 7 entries per row (DMCreateMatrix on the
   // BOX-stencil layout would reserve 27 and fault in four times the memory).
   PetscInt nloc;
@@ -91,6 +93,8 @@ BrinkmanSchur::~BrinkmanSchur() {
   MatDestroy(&L_);
   VecDestroy(&diag_);
   VecDestroy(&tmp_);
+  VecDestroy(&scale_);
+  VecDestroy(&unscaled_);
   DMDestroy(&dm1_);
 }
 
@@ -117,8 +121,10 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
     return n * n / (b + eps);
   };
   MatZeroEntries(L_);
-  PetscScalar ***dg;
+  PetscScalar ***dg, ***sc;
   DMDAVecGetArray(dm1_, diag_, &dg);
+  DMDAVecGetArray(dm1_, scale_, &sc);
+  double h[3] = {grid_.h(0), grid_.h(1), grid_.h(2)};
   auto s = grid_.ownedStart(), c = grid_.ownedCount();
   for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
     for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
@@ -148,9 +154,11 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
         vals[0] = diag;
         MatSetValuesStencil(L_, 1, &row, nc, cols, vals, ADD_VALUES);
         dg[k][j][i] = mu / cellVal(i, j, k, kN);
+        sc[k][j][i] = continuityScale(fluid_, h, cellVal(i, j, k, kN), cellVal(i, j, k, kBeta), dt);
       }
   DMDAVecRestoreArrayDOFRead(mdm, mediumLocal, &m);
   DMDAVecRestoreArray(dm1_, diag_, &dg);
+  DMDAVecRestoreArray(dm1_, scale_, &sc);
   MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY);
   MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY);
   KSPSetOperators(inner_, L_, L_);
@@ -169,8 +177,9 @@ PetscErrorCode BrinkmanSchur::apply(PC pc, Vec r, Vec z) {
   auto *self = static_cast<BrinkmanSchur *>(ctx);
   PetscFunctionBeginUser;
   // r and z live on the pressure rows of the saddle point, laid out as the dof=1 DMDA.
-  PetscCall(KSPSolve(self->inner_, r, self->tmp_));
-  PetscCall(VecPointwiseMult(z, self->diag_, r));
+  PetscCall(VecPointwiseDivide(self->unscaled_, r, self->scale_));
+  PetscCall(KSPSolve(self->inner_, self->unscaled_, self->tmp_));
+  PetscCall(VecPointwiseMult(z, self->diag_, self->unscaled_));
   PetscCall(VecAXPY(z, 1.0, self->tmp_));
   PetscCall(VecScale(z, -1.0));
   PetscFunctionReturn(0);

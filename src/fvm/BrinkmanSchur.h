@@ -4,6 +4,8 @@
 //   S^-1 ~ -( mu/n I + L^-1 ),   L = -div( n^2/(beta' + eps) grad ).
 // The first term is exact in the Stokes limit, the second in the Darcy limit;
 // eps = mu/Lx^2 keeps L regular in clear fluid, where it contributes little.
+// The continuity rows carry continuityScale s (FlowProblem.h), so the Schur complement
+// is diag(s) S and the preconditioner applies S^-1 to r / s.
 // L is a 7-point cell-centred operator on a dof=1 DMDA, so it can be solved by
 // algebraic (hypre, gamg) or geometric multigrid: options prefix -pressure_.
 #include "fvm/Medium.h"
@@ -34,7 +36,7 @@ private:
   FluidProperties fluid_;
   DM dm1_ = nullptr;
   Mat L_ = nullptr;
-  Vec diag_ = nullptr, tmp_ = nullptr;
+  Vec diag_ = nullptr, tmp_ = nullptr, scale_ = nullptr, unscaled_ = nullptr; // scale_: continuityScale per cell
   KSP inner_ = nullptr;
   double convRate_ = 0;
 };

@@ -311,8 +311,12 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
     }
     if (it > 0 && res < set_.picardRtol) {
       // Polish with one tight linear solve on the converged operator, so mass
-      // conservation (div n U = q) holds to the linear tolerance, not the Picard one.
-      KSPSetTolerances(ksp_, set_.linearRtol, 1e-50, PETSC_DEFAULT, set_.linearMaxIt);
+      // conservation (div n U = q) holds to the linear tolerance, not the Picard one:
+      // ||r|| <= linear_rtol ||b||. (Relative to the polish's own first residual, the
+      // target lay below round-off: bench C spent 10 of its 22 polish iterations
+      // under the true residual's floor.) The weighted continuity rows make ||b|| a
+      // fair scale for the mass defect too.
+      KSPSetTolerances(ksp_, set_.linearRtol, set_.linearRtol * bnorm, PETSC_DEFAULT, set_.linearMaxIt);
       KSPSolve(ksp_, b_, x_);
       PetscInt its;
       KSPGetIterationNumber(ksp_, &its);

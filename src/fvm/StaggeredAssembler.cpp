@@ -409,18 +409,19 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
           r.rhs += rhs;
           sink.row(lrow, c, r);
         }
-        // ---- continuity: -div(n u) = -q
+        // ---- continuity: -div(n u) = -q, weighted by continuityScale
         r.clear();
         const PetscInt prow = lcell * 4 + 3;
+        const double sc = continuityScale(fluid_, S.h, S.medium(cell, kN), S.medium(cell, kBeta), s.dt);
         for (int d = 0; d < 3; ++d) {
           PetscInt lo[3] = {i, j, k}, hi[3] = {i, j, k};
           lo[d] = cell[d];
           hi[d] = cell[d] + 1;
-          r.add(S.vel(d, hi), -S.faceAvg(d, hi, kN) / S.h[d]);
-          r.add(S.vel(d, lo), S.faceAvg(d, lo, kN) / S.h[d]);
+          r.add(S.vel(d, hi), -sc * S.faceAvg(d, hi, kN) / S.h[d]);
+          r.add(S.vel(d, lo), sc * S.faceAvg(d, lo, kN) / S.h[d]);
         }
         r.addCol(prow, 0.0); // keep the diagonal in the pattern (fieldsplit, ILU)
-        r.rhs -= S.medium(cell, kMassSource);
+        r.rhs -= sc * S.medium(cell, kMassSource);
         sink.row(prow, 3, r);
       }
   VecRestoreArrayRead(s.mediumLocal, &S.med);
