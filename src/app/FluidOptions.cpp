@@ -92,6 +92,9 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
                "velocity block: point Jacobi instead of AMG when every velocity row's off-diagonal sum is below "
                "this fraction of its diagonal (Darcy-dominated flow); 0: always AMG; -velocity_pc_type wins",
                0.0, 1.0);
+  solver.directSchur = opt.flag("-flow_schur_direct", true,
+                                "with a point-Jacobi velocity block, apply the Schur upper factorisation directly "
+                                "(no sub-matrices) instead of through PCFIELDSPLIT");
   if (opt.helpOnly()) return;
   // A geometric pressure multigrid must be able to halve every direction per level.
   char pc[64] = "";
@@ -118,7 +121,9 @@ std::string velocityBlockLine(const fvm::FlowSolver &solver) {
   else
     std::snprintf(buf, sizeof buf, "  velocity block: %s (largest off-diagonal/diagonal ratio %.3g; Jacobi below "
                   "-flow_velocity_jacobi_ratio)\n", solver.velocityPreconditioner().c_str(), solver.velocityOffDiagonal());
-  return buf;
+  std::string line = buf;
+  if (solver.directSchur()) line += "  block preconditioner applied directly, without sub-matrices (-flow_schur_direct)\n";
+  return line;
 }
 
 void writeFluidFields(MPI_Comm comm, const std::string &dir, const mesh::Grid &grid, const fvm::FlowSolver &solver,

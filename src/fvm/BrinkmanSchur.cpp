@@ -173,14 +173,19 @@ void BrinkmanSchur::attach(PC pc) {
 
 PetscErrorCode BrinkmanSchur::apply(PC pc, Vec r, Vec z) {
   void *ctx;
-  PCShellGetContext(pc, &ctx);
-  auto *self = static_cast<BrinkmanSchur *>(ctx);
+  PetscFunctionBeginUser;
+  PetscCall(PCShellGetContext(pc, &ctx));
+  PetscCall(static_cast<BrinkmanSchur *>(ctx)->applyInverse(r, z));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode BrinkmanSchur::applyInverse(Vec r, Vec z) {
   PetscFunctionBeginUser;
   // r and z live on the pressure rows of the saddle point, laid out as the dof=1 DMDA.
-  PetscCall(VecPointwiseDivide(self->unscaled_, r, self->scale_));
-  PetscCall(KSPSolve(self->inner_, self->unscaled_, self->tmp_));
-  PetscCall(VecPointwiseMult(z, self->diag_, self->unscaled_));
-  PetscCall(VecAXPY(z, 1.0, self->tmp_));
+  PetscCall(VecPointwiseDivide(unscaled_, r, scale_));
+  PetscCall(KSPSolve(inner_, unscaled_, tmp_));
+  PetscCall(VecPointwiseMult(z, diag_, unscaled_));
+  PetscCall(VecAXPY(z, 1.0, tmp_));
   PetscCall(VecScale(z, -1.0));
   PetscFunctionReturn(0);
 }

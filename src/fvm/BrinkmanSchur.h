@@ -26,6 +26,8 @@ public:
   void setConvectionRate(double r) { convRate_ = r; }
   // Turn a PC (the Schur block's) into this preconditioner.
   void attach(PC pc);
+  // z = S^-1 r for r, z on the pressure unknowns (one per cell).
+  PetscErrorCode applyInverse(Vec r, Vec z);
   Mat operatorL() const { return L_; }
   KSP inner() const { return inner_; }
 

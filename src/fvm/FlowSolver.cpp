@@ -1,8 +1,10 @@
 #include "fvm/FlowSolver.h"
+#include "fvm/SchurUpperJacobi.h"
 #include <petsc/private/petscimpl.h> // PetscObjectStateGet: public in later PETSc, private header in 3.18
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 namespace fvm {
@@ -46,7 +48,6 @@ void setHypreDefaults(const std::string &prefix, const std::string &defaultType)
 FlowSolver::FlowSolver(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc,
                        const SolverSettings &settings)
     : grid_(grid), asm_(grid, fluid, bc), set_(settings) {
-  A_ = asm_.createMatrix();
   DMCreateGlobalVector(grid_.dm(), &x_);
   VecDuplicate(x_, &b_);
   VecDuplicate(x_, &r_);
@@ -171,6 +172,31 @@ void FlowSolver::chooseVelocityPreconditioner() {
   setHypreDefaults("-velocity_", velocityPc_);
 }
 
+// The field split's own application, written out (SchurUpperJacobi), applies when it
+// would do exactly that: Brinkman Schur block, Schur upper factorisation, velocity block
+// preonly + point Jacobi, and no other -velocity_ option for its sub-solver to read.
+bool FlowSolver::directSchurApplies() const {
+  if (!set_.directSchur || !schur_ || velocityPc_ != "jacobi") return false;
+  auto option = [](const char *name, const char *want) {
+    char v[64] = "";
+    PetscOptionsGetString(nullptr, nullptr, name, v, sizeof v, nullptr);
+    return std::string(v) == want;
+  };
+  if (!option("-flow_pc_type", "fieldsplit") || !option("-flow_pc_fieldsplit_type", "schur") ||
+      !option("-flow_pc_fieldsplit_schur_fact_type", "upper") || !option("-velocity_ksp_type", "preonly"))
+    return false;
+  char *all = nullptr;
+  PetscOptionsGetAll(nullptr, &all);
+  bool other = false;
+  // (-velocity_pc_hypre_*: another solver's AMG defaults, or options a Jacobi block would not read either way)
+  for (const char *p = all; (p = std::strstr(p, "-velocity_")); p += 10)
+    if (std::strncmp(p, "-velocity_pc_type", 17) && std::strncmp(p, "-velocity_ksp_type", 18) &&
+        std::strncmp(p, "-velocity_pc_hypre_", 19))
+      other = true;
+  PetscFree(all);
+  return !other;
+}
+
 void FlowSolver::setupKsp(double dt) {
   PetscObjectState as;
   PetscObjectStateGet((PetscObject)A_, &as);
@@ -200,6 +226,13 @@ void FlowSolver::setupKsp(double dt) {
   KSPGetPC(ksp_, &pc);
   if (schur_) PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_USER, schur_->operatorL());
   chooseVelocityPreconditioner();
+  if (directSchurApplies()) {
+    shell_ = std::make_unique<SchurUpperJacobi>(A_, *schur_);
+    shell_->attach(pc);
+    KSPSetUp(ksp_);
+    kspReady_ = true;
+    return;
+  }
   KSPSetUp(ksp_);
   PCType t;
   PCGetType(pc, &t);
@@ -229,10 +262,15 @@ void FlowSolver::setupKsp(double dt) {
   kspReady_ = true;
 }
 
+FlowSolver::Stamp FlowSolver::stampOf(Vec v) {
+  Stamp st;
+  PetscObjectGetId((PetscObject)v, &st.id);
+  PetscObjectStateGet((PetscObject)v, &st.state);
+  return st;
+}
+
 void FlowSolver::assemble(Medium &medium, double dt) {
-  PetscObjectState ms, xs;
-  PetscObjectStateGet((PetscObject)medium.global(), &ms);
-  PetscObjectStateGet((PetscObject)x_, &xs);
+  const Stamp ms = stampOf(medium.global()), xs = stampOf(x_);
   if (dt == 0 && ms == assembledMedium_ && xs == assembledState_) return; // A and b are still those of this state
   DMGlobalToLocal(medium.dm(), medium.global(), INSERT_VALUES, medLocal_);
   DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, xLocal_);
@@ -243,10 +281,13 @@ void FlowSolver::assemble(Medium &medium, double dt) {
   linearisedAbout_ = iterate == xLocal_ ? x_ : plug_;
   AssemblyState st{medLocal_, iterate, dt > 0 ? oldLocal_ : nullptr, dt};
   PetscLogEventBegin(events().assemble, 0, 0, 0, 0);
-  asm_.assemble(A_, b_, st);
+  // The Fixed part (all but convection and the old level) only when medium or dt changed.
+  asm_.assemble(A_, b_, st, !(ms == fixedMedium_) || dt != fixedDt_); // A_ is created by the first call
   PetscLogEventEnd(events().assemble, 0, 0, 0, 0);
-  assembledMedium_ = dt == 0 ? ms : -1;
-  assembledState_ = dt == 0 ? xs : -1;
+  fixedMedium_ = ms;
+  fixedDt_ = dt;
+  assembledMedium_ = dt == 0 ? ms : Stamp{};
+  assembledState_ = dt == 0 ? xs : Stamp{};
 }
 
 // Linearising convection about rest drops the momentum the inlet brings in, and the

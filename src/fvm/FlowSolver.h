@@ -33,6 +33,9 @@ struct SolverSettings {
   // sum is below this fraction of its diagonal (Darcy-dominated everywhere); 0: always AMG.
   // -velocity_pc_type, if given, wins.
   double jacobiDominance = 0.5;
+  // With a point-Jacobi velocity block, apply the Schur upper factorisation directly
+  // (SchurUpperJacobi: no sub-matrices) instead of through PCFIELDSPLIT.
+  bool directSchur = true;
 };
 
 struct SolveReport {
@@ -87,6 +90,8 @@ public:
   // for the choice (-1 if -velocity_pc_type was given).
   const std::string &velocityPreconditioner() const { return velocityPc_; }
   double velocityOffDiagonal() const { return velocityRatio_; }
+  // True when the block preconditioner is applied directly (SchurUpperJacobi).
+  bool directSchur() const { return shell_ != nullptr; }
 
 private:
   SolveReport solve(Medium &medium, double dt);
@@ -98,6 +103,7 @@ private:
   // max over owned velocity rows of sum_j!=i |a_ij| / |a_ii| (collective).
   double velocityOffDiagonalRatio() const;
   void chooseVelocityPreconditioner();
+  bool directSchurApplies() const;
   // The inlet's plug flow (u = U_inlet / n on every x-face), ghosted: the state a steady
   // solve from rest linearises convection about.
   Vec plugFlowLocal();
@@ -111,13 +117,23 @@ private:
   Vec linearisedAbout_ = nullptr; // x_ or plug_: what the last assembly linearised convection about
   KSP ksp_ = nullptr;
   std::unique_ptr<BrinkmanSchur> schur_;
+  std::unique_ptr<class SchurUpperJacobi> shell_;
   bool kspReady_ = false;
   int lastIts_ = -1, itsAtRebuild_ = -1, rebuilds_ = 0;
   std::string velocityPc_;
   double velocityRatio_ = -1;
   PetscObjectState setupMatrix_ = -1; // A's state at the last preconditioner set-up
   double setupDt_ = -1;
-  PetscObjectState assembledMedium_ = -1, assembledState_ = -1; // object states at the last steady assembly
+  // Which object in which state: a Vec that changed, or another Vec, shows.
+  struct Stamp {
+    PetscObjectId id = 0;
+    PetscObjectState state = -1;
+    bool operator==(const Stamp &o) const { return id == o.id && state == o.state; }
+  };
+  static Stamp stampOf(Vec v);
+  Stamp assembledMedium_, assembledState_; // at the last steady assembly
+  Stamp fixedMedium_;                      // medium and dt of the assembler's stored Fixed part
+  double fixedDt_ = -1;
   MediumUpdate update_;
   Monitor monitor_;
 };

@@ -15,25 +15,39 @@ struct Affine {
   double cst = 0.0;
 };
 
+// Terms of one row, each tagged with its part: Fixed terms depend only on the medium
+// and dt (viscous, exchange, pressure, continuity, sources), Variable ones on the
+// iterate or the old state (convection, the old time level). A Picard step re-emits
+// only the Variable part and adds it to the stored Fixed values.
+enum Part : unsigned char { kFixedPart = 0, kVariablePart = 1 };
 struct Row {
   std::vector<PetscInt> cols;
   std::vector<PetscScalar> vals;
-  double rhs = 0.0;
+  std::vector<unsigned char> parts;
+  double rhs[2] = {0.0, 0.0};
+  unsigned char part = kFixedPart; // the part of the terms being added
+  bool variable = false;            // a Variable term or right-hand side was added
   void clear() {
     cols.clear();
     vals.clear();
-    rhs = 0.0;
+    parts.clear();
+    rhs[0] = rhs[1] = 0.0;
+    part = kFixedPart;
+    variable = false;
   }
   void add(const Affine &t, double a) {
-    if (t.col >= 0) {
-      cols.push_back(t.col);
-      vals.push_back(a * t.mult);
-    }
-    rhs -= a * t.cst;
+    if (t.col >= 0) addCol(t.col, a * t.mult);
+    addRhs(-a * t.cst);
   }
   void addCol(PetscInt c, double a) {
     cols.push_back(c);
     vals.push_back(a);
+    parts.push_back(part);
+    variable |= part == kVariablePart;
+  }
+  void addRhs(double v) {
+    rhs[part] += v;
+    variable |= part == kVariablePart;
   }
 };
 
@@ -152,11 +166,10 @@ double StaggeredAssembler::inletVelocity(PetscInt j, PetscInt k, double n) const
   return bc_.inletSuperficial(grid_.centre(1, j), grid_.centre(2, k)) / n;
 }
 
+// The row sets need no emission: unknowns are interleaved [u v w p] per cell and every
+// rank's range starts at a cell.
 StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc)
     : grid_(grid), fluid_(fluid), bc_(bc) {
-  // Symbolic pass: the same emitter, counting columns per row for preallocation.
-  ISLocalToGlobalMapping l2g;
-  DMGetLocalToGlobalMapping(grid_.dm(), &l2g);
   PetscInt rstart, rend;
   {
     Vec v;
@@ -164,64 +177,14 @@ StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProper
     VecGetOwnershipRange(v, &rstart, &rend);
     DMRestoreGlobalVector(grid_.dm(), &v);
   }
-  const PetscInt nloc = rend - rstart;
-  termStart_.assign(nloc + 1, 0);
-  patternStart_.assign(nloc + 1, 0);
   rowStart_ = rstart;
-  const PetscInt *globalOf; // local (ghosted) index -> global index
-  ISLocalToGlobalMappingGetIndices(l2g, &globalOf);
-  struct Counter {
-    const PetscInt *globalOf;
-    PetscInt rstart;
-    std::vector<unsigned char> &slot;
-    std::vector<PetscInt> &start, &colStart, &cols;
-    std::vector<PetscInt> raw, g;
-    std::vector<PetscInt> urows, prows;
-    PetscInt next = 0; // rows arrive in owned (global) order
-    void row(PetscInt lrow, int comp, Row &r) {
-      const PetscInt grow = globalOf[lrow];
-      raw.resize(r.cols.size());
-      for (size_t t = 0; t < raw.size(); ++t) raw[t] = globalOf[r.cols[t]];
-      g = raw;
-      std::sort(g.begin(), g.end());
-      g.erase(std::unique(g.begin(), g.end()), g.end());
-      if (g.size() > 255) throw std::logic_error("StaggeredAssembler: more than 255 columns in a row");
-      const PetscInt off = grow - rstart;
-      if (off != next++) throw std::logic_error("StaggeredAssembler: rows not emitted in owned order");
-      cols.insert(cols.end(), g.begin(), g.end());
-      colStart[off + 1] = (PetscInt)cols.size();
-      for (PetscInt c : raw) slot.push_back((unsigned char)(std::lower_bound(g.begin(), g.end(), c) - g.begin()));
-      start[off + 1] = (PetscInt)slot.size();
-      (comp < 3 ? urows : prows).push_back(grow);
-    }
-  } counter{globalOf, rstart, termSlot_, termStart_, patternStart_, patternCols_, {}, {}, {}, {}};
-  // Reserve beyond the largest rows seen (velocity rows with convection: about 40
-  // terms in 15 columns), so the arrays grow without copies; untouched pages cost nothing.
-  termSlot_.reserve((size_t)nloc * 48);
-  patternCols_.reserve((size_t)nloc * 20);
-  counter.urows.reserve(nloc);
-  counter.prows.reserve(nloc / 4 + 1);
-  Vec medLocal;
-  Vec medGlobal;
-  DM mdm = grid_.createCompatible(kMediumDof);
-  DMCreateGlobalVector(mdm, &medGlobal);
-  VecSet(medGlobal, 1.0);
-  DMCreateLocalVector(mdm, &medLocal);
-  DMGlobalToLocal(mdm, medGlobal, INSERT_VALUES, medLocal);
-  AssemblyState st;
-  st.mediumLocal = medLocal;
-  emit(counter, st);
-  ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf);
-  termSlot_.shrink_to_fit();
-  patternCols_.shrink_to_fit();
-  VecDestroy(&medLocal);
-  VecDestroy(&medGlobal);
-  DMDestroy(&mdm);
+  std::vector<PetscInt> urows, prows;
+  urows.reserve((rend - rstart) / 4 * 3);
+  prows.reserve((rend - rstart) / 4);
+  for (PetscInt g = rstart; g < rend; ++g) ((g - rstart) % 4 == 3 ? prows : urows).push_back(g);
   MPI_Comm comm = grid_.decomposition().comm();
-  ISCreateGeneral(comm, (PetscInt)counter.urows.size(), counter.urows.data(), PETSC_COPY_VALUES, &isU_);
-  ISCreateGeneral(comm, (PetscInt)counter.prows.size(), counter.prows.data(), PETSC_COPY_VALUES, &isP_);
-  ISSort(isU_);
-  ISSort(isP_);
+  ISCreateGeneral(comm, (PetscInt)urows.size(), urows.data(), PETSC_COPY_VALUES, &isU_);
+  ISCreateGeneral(comm, (PetscInt)prows.size(), prows.data(), PETSC_COPY_VALUES, &isP_);
 }
 
 StaggeredAssembler::~StaggeredAssembler() {
@@ -229,59 +192,153 @@ StaggeredAssembler::~StaggeredAssembler() {
   ISDestroy(&isP_);
 }
 
-// The pattern goes in as CSR, so the matrix is assembled (values zero) from the start
-// and every assembly writes whole rows.
-Mat StaggeredAssembler::createMatrix() const {
-  Mat A;
-  const PetscInt nloc = (PetscInt)patternStart_.size() - 1;
-  MatCreate(grid_.decomposition().comm(), &A);
-  MatSetSizes(A, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE);
-  MatSetType(A, MATAIJ);
-  MatSeqAIJSetPreallocationCSR(A, patternStart_.data(), patternCols_.data(), nullptr);
-  MatMPIAIJSetPreallocationCSR(A, patternStart_.data(), patternCols_.data(), nullptr);
-  MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);
-  return A;
-}
+namespace {
+// Owned offset (global row - first owned row) of a local (ghosted) row index.
+struct OwnedOffset {
+  PetscInt gs[3], gm[3], os[3], om[3];
+  explicit OwnedOffset(DM dm) {
+    DMDAGetGhostCorners(dm, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
+    DMDAGetCorners(dm, &os[0], &os[1], &os[2], &om[0], &om[1], &om[2]);
+  }
+  PetscInt operator()(PetscInt lrow, int comp) const {
+    const PetscInt cell = lrow / 4;
+    const PetscInt i = cell % gm[0] + gs[0], j = (cell / gm[0]) % gm[1] + gs[1], k = cell / (gm[0] * gm[1]) + gs[2];
+    return (((k - os[2]) * om[1] + (j - os[1])) * om[0] + (i - os[0])) * 4 + comp;
+  }
+};
+} // namespace
 
-void StaggeredAssembler::assemble(Mat A, Vec b, const AssemblyState &s) const {
+// First call: one emission gives each row's sorted global columns, every term's slot
+// in its row (per part) and the values, and the matrix is created from that CSR with
+// its values. Later calls write rows whole with MatSetValuesRow in that column order:
+// no insertion, sort, search or MatZeroEntries.
+void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool refreshFixed) {
+  if (!A) {
+    createAndAssemble(A, b, s);
+    return;
+  }
   struct Writer {
     Mat A;
     PetscScalar *b;
-    PetscInt gs[3], gm[3], os[3], om[3];
-    const StaggeredAssembler &self;
+    OwnedOffset offset;
+    StaggeredAssembler &self;
+    bool refresh;
     std::vector<PetscScalar> vals;
     void row(PetscInt lrow, int comp, Row &r) {
-      // Local (ghosted) cell index -> owned offset in the global array.
-      PetscInt cell = lrow / 4;
-      PetscInt i = cell % gm[0] + gs[0], j = (cell / gm[0]) % gm[1] + gs[1], k = cell / (gm[0] * gm[1]) + gs[2];
-      const PetscInt off = (((k - os[2]) * om[1] + (j - os[1])) * om[0] + (i - os[0])) * 4 + comp;
-      b[off] = r.rhs;
-      const PetscInt t0 = self.termStart_[off];
-      if (self.termStart_[off + 1] - t0 != (PetscInt)r.vals.size())
-        throw std::logic_error("StaggeredAssembler: a row emitted other terms than its pattern");
-      // Terms sharing a global column add up (e.g. both periodic neighbours when a
-      // direction has two cells); the row is then written whole, in column order.
-      vals.assign(self.patternStart_[off + 1] - self.patternStart_[off], 0.0);
-      const unsigned char *slot = self.termSlot_.data() + t0;
-      for (size_t e = 0; e < r.vals.size(); ++e) vals[slot[e]] += r.vals[e];
+      const PetscInt off = offset(lrow, comp);
+      const PetscInt p0 = self.patternStart_[off], np = self.patternStart_[off + 1] - p0;
+      PetscScalar *fixed = self.fixedVals_.data() + p0;
+      const unsigned char *slot[2] = {self.slot_[0].data() + self.slotStart_[0][off],
+                                      self.slot_[1].data() + self.slotStart_[1][off]};
+      const PetscInt count[2] = {self.slotStart_[0][off + 1] - self.slotStart_[0][off],
+                                 self.slotStart_[1][off + 1] - self.slotStart_[1][off]};
+      PetscInt seen[2] = {0, 0};
+      if (refresh) {
+        std::fill(fixed, fixed + np, 0.0);
+        for (size_t e = 0; e < r.vals.size(); ++e)
+          if (r.parts[e] == kFixedPart) fixed[slot[0][seen[0]++]] += r.vals[e];
+        if (seen[0] != count[0]) throw std::logic_error("StaggeredAssembler: a row emitted other terms than its pattern");
+        self.fixedRhs_[off] = r.rhs[kFixedPart];
+      } else if (!r.variable) {
+        return; // nothing variable in this row: A and b still hold it
+      }
+      b[off] = self.fixedRhs_[off] + r.rhs[kVariablePart];
+      if (!refresh && count[1] == 0) return; // only the right-hand side varies (the old time level)
+      vals.assign(fixed, fixed + np);
+      for (size_t e = 0; e < r.vals.size(); ++e)
+        if (r.parts[e] == kVariablePart) vals[slot[1][seen[1]++]] += r.vals[e];
+      if (seen[1] != count[1]) throw std::logic_error("StaggeredAssembler: a row emitted other terms than its pattern");
       MatSetValuesRow(A, self.rowStart_ + off, vals.data());
     }
-  } w{A, nullptr, {}, {}, {}, {}, *this, {}};
-  DMDAGetGhostCorners(grid_.dm(), &w.gs[0], &w.gs[1], &w.gs[2], &w.gm[0], &w.gm[1], &w.gm[2]);
-  DMDAGetCorners(grid_.dm(), &w.os[0], &w.os[1], &w.os[2], &w.om[0], &w.om[1], &w.om[2]);
+  } w{A, nullptr, OwnedOffset(grid_.dm()), *this, refreshFixed, {}};
   VecGetArray(b, &w.b);
-  emit(w, s);
+  emit(w, s, refreshFixed ? kEmitAll : kEmitVariable);
   VecRestoreArray(b, &w.b);
   MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY);
   MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY);
 }
 
-template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblyState &s) const {
+void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s) {
+  ISLocalToGlobalMapping l2g;
+  DMGetLocalToGlobalMapping(grid_.dm(), &l2g);
+  PetscInt nloc;
+  VecGetLocalSize(b, &nloc);
+  const PetscInt *globalOf; // local (ghosted) index -> global index
+  ISLocalToGlobalMappingGetIndices(l2g, &globalOf);
+  patternStart_.assign(nloc + 1, 0);
+  fixedRhs_.assign(nloc, 0.0);
+  std::vector<PetscInt> cols;
+  std::vector<PetscScalar> values; // all parts, for the matrix
+  for (int p = 0; p < 2; ++p) {
+    slot_[p].clear();
+    slotStart_[p].assign(nloc + 1, 0);
+  }
+  // Reserve beyond the largest rows seen (velocity rows with convection: about 40
+  // terms in 15 columns), so the arrays grow without copies; untouched pages cost nothing.
+  cols.reserve((size_t)nloc * 20);
+  values.reserve((size_t)nloc * 20);
+  fixedVals_.clear();
+  fixedVals_.reserve((size_t)nloc * 20);
+  slot_[0].reserve((size_t)nloc * 24);
+  slot_[1].reserve((size_t)nloc * 24);
+  struct Recorder {
+    const PetscInt *globalOf;
+    PetscScalar *b;
+    OwnedOffset offset;
+    StaggeredAssembler &self;
+    std::vector<PetscInt> &cols;
+    std::vector<PetscScalar> &values;
+    std::vector<PetscInt> raw, g;
+    std::vector<unsigned char> sl;
+    PetscInt next = 0; // rows arrive in owned (global) order
+    void row(PetscInt lrow, int comp, Row &r) {
+      const PetscInt off = offset(lrow, comp);
+      if (off != next++) throw std::logic_error("StaggeredAssembler: rows not emitted in owned order");
+      raw.resize(r.cols.size());
+      for (size_t t = 0; t < raw.size(); ++t) raw[t] = globalOf[r.cols[t]];
+      g = raw;
+      std::sort(g.begin(), g.end());
+      g.erase(std::unique(g.begin(), g.end()), g.end());
+      if (g.size() > 255) throw std::logic_error("StaggeredAssembler: more than 255 columns in a row");
+      const size_t p0 = cols.size();
+      cols.insert(cols.end(), g.begin(), g.end());
+      self.patternStart_[off + 1] = (PetscInt)cols.size();
+      self.fixedVals_.resize(cols.size(), 0.0);
+      // Terms sharing a global column add up (e.g. both periodic neighbours when a
+      // direction has two cells); Fixed terms first, as every later assembly sums them.
+      sl.resize(raw.size());
+      for (size_t e = 0; e < raw.size(); ++e) {
+        sl[e] = (unsigned char)(std::lower_bound(g.begin(), g.end(), raw[e]) - g.begin());
+        self.slot_[r.parts[e]].push_back(sl[e]);
+        if (r.parts[e] == kFixedPart) self.fixedVals_[p0 + sl[e]] += r.vals[e];
+      }
+      values.insert(values.end(), self.fixedVals_.begin() + p0, self.fixedVals_.end());
+      for (size_t e = 0; e < raw.size(); ++e)
+        if (r.parts[e] == kVariablePart) values[p0 + sl[e]] += r.vals[e];
+      for (int p = 0; p < 2; ++p) self.slotStart_[p][off + 1] = (PetscInt)self.slot_[p].size();
+      self.fixedRhs_[off] = r.rhs[kFixedPart];
+      b[off] = r.rhs[kFixedPart] + r.rhs[kVariablePart];
+    }
+  } rec{globalOf, nullptr, OwnedOffset(grid_.dm()), *this, cols, values, {}, {}, {}};
+  VecGetArray(b, &rec.b);
+  emit(rec, s, kEmitAll);
+  VecRestoreArray(b, &rec.b);
+  ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf);
+  MatCreate(grid_.decomposition().comm(), &A);
+  MatSetSizes(A, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE);
+  MatSetType(A, MATAIJ);
+  MatSeqAIJSetPreallocationCSR(A, patternStart_.data(), cols.data(), values.data());
+  MatMPIAIJSetPreallocationCSR(A, patternStart_.data(), cols.data(), values.data());
+  MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);
+}
+
+template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblyState &s, EmitParts parts) const {
   Stencil S(grid_, *this);
   VecGetArrayRead(s.mediumLocal, &S.med);
   if (s.iterateLocal) VecGetArrayRead(s.iterateLocal, &S.it);
   if (s.oldLocal) VecGetArrayRead(s.oldLocal, &S.old);
   const double mu = fluid_.viscosity, rho = fluid_.density;
+  const bool fixedPart = parts != kEmitVariable;
   const bool conv = fluid_.convection && rho > 0;
   const bool transient = s.dt > 0;
   const double dummyDiag = mu * (2 / (S.h[0] * S.h[0]) + 2 / (S.h[1] * S.h[1]) + 2 / (S.h[2] * S.h[2]));
@@ -289,6 +346,7 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
   Row r;
   r.cols.reserve(64);
   r.vals.reserve(64);
+  r.parts.reserve(64);
 
   for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
     for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
@@ -301,7 +359,7 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
           const PetscInt lrow = lcell * 4 + c;
           const PetscInt f = cell[c] + 1;
           if (c != 0 && !S.per[c] && f == S.N[c]) { // wall-normal dummy
-            r.addCol(lrow, dummyDiag);
+            if (fixedPart) r.addCol(lrow, dummyDiag);
             sink.row(lrow, c, r);
             continue;
           }
@@ -313,12 +371,12 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
           const double nf = S.faceAvg(c, p, kN);
           const Affine self = S.vel(c, p);
           // pressure gradient, -n grad p moved to the left: + n dp/dx
-          {
+          if (fixedPart) {
             PetscInt lo[3] = {i, j, k};
             lo[c] = f - 1;
             r.addCol(S.pressureCol(lo), -nf / hc);
             if (half) {
-              r.rhs -= nf * bc_.outletPressure / hc;
+              r.addRhs(-nf * bc_.outletPressure / hc);
             } else {
               PetscInt hi[3] = {i, j, k};
               hi[c] = f;
@@ -326,28 +384,31 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
               r.addCol(S.pressureCol(hi), nf / hc);
             }
           }
-          // Transport: viscous -div(n mu grad u) and convection div(rho n u u), the
-          // latter Picard-linearised (advecting mass flux from the iterate; schemes:
-          // FluidProperties::Convection). Each control-volume face is visited once.
+          // Transport: viscous -div(n mu grad u) (Fixed) and convection div(rho n u u)
+          // (Variable), the latter Picard-linearised (advecting mass flux from the
+          // iterate; schemes: FluidProperties::Convection). Each control-volume face is
+          // visited once.
           using Scheme = FluidProperties::Convection;
           // Convective face flux m*u_face, weight w in the row; n, h give the cell Peclet number.
           auto flux = [&](const Affine &lo, const Affine &hi, double mass, double w, double n, double h) {
+            r.part = kVariablePart;
             const double mp = std::max(mass, 0.0), mm = std::min(mass, 0.0);
             const Scheme scheme = fluid_.scheme;
             if (scheme == Scheme::CentralDeferred) { // upwind matrix, central - upwind at the iterate to the rhs
               r.add(lo, w * mp);
               r.add(hi, w * mm);
               const double vl = S.value(S.it, lo), vh = S.value(S.it, hi);
-              r.rhs -= w * (0.5 * mass * (vl + vh) - (mp * vl + mm * vh));
-              return;
+              r.addRhs(-w * (0.5 * mass * (vl + vh) - (mp * vl + mm * vh)));
+            } else {
+              // Hybrid: upwind weight theta = 1 - 2/Pe above Pe = 2, so the downwind
+              // coefficient (diffusion minus convection) reaches zero and never turns
+              // positive; continuous in Pe, so the Picard iteration cannot flip-flop.
+              const double pe = std::fabs(mass) * h / (mu * n);
+              const double theta = scheme == Scheme::Hybrid && pe > 2.0 ? 1.0 - 2.0 / pe : 0.0;
+              r.add(lo, w * (theta * mp + (1 - theta) * 0.5 * mass));
+              r.add(hi, w * (theta * mm + (1 - theta) * 0.5 * mass));
             }
-            // Hybrid: upwind weight theta = 1 - 2/Pe above Pe = 2, so the downwind
-            // coefficient (diffusion minus convection) reaches zero and never turns
-            // positive; continuous in Pe, so the Picard iteration cannot flip-flop.
-            const double pe = std::fabs(mass) * h / (mu * n);
-            const double theta = scheme == Scheme::Hybrid && pe > 2.0 ? 1.0 - 2.0 / pe : 0.0;
-            r.add(lo, w * (theta * mp + (1 - theta) * 0.5 * mass));
-            r.add(hi, w * (theta * mm + (1 - theta) * 0.5 * mass));
+            r.part = kFixedPart;
           };
           // along c: faces at the cell centres f-1 and f (the outlet face itself when half)
           {
@@ -359,17 +420,25 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
             chi[c] = f;
             const Affine um = S.vel(c, pm);
             const double nlo = S.medium(clo, kN);
-            r.add(self, mu * nlo / (hc * hc)); // lower viscous flux: mu n (u_f - u_{f-1})/h
-            r.add(um, -mu * nlo / (hc * hc));
+            if (fixedPart) {
+              r.add(self, mu * nlo / (hc * hc)); // lower viscous flux: mu n (u_f - u_{f-1})/h
+              r.add(um, -mu * nlo / (hc * hc));
+            }
             const double us = conv ? S.value(S.it, self) : 0.0;
             if (conv) flux(um, self, rho * nlo * 0.5 * (S.value(S.it, um) + us), -1.0 / hc, nlo, hc);
             if (half) {
-              if (conv) r.add(self, rho * nf * us / hc); // outflow: the face value itself; no viscous flux
+              if (conv) { // outflow: the face value itself; no viscous flux
+                r.part = kVariablePart;
+                r.add(self, rho * nf * us / hc);
+                r.part = kFixedPart;
+              }
             } else {
               const Affine up = S.vel(c, pp);
               const double nhi = S.medium(chi, kN);
-              r.add(self, mu * nhi / (hc * hc));
-              r.add(up, -mu * nhi / (hc * hc));
+              if (fixedPart) {
+                r.add(self, mu * nhi / (hc * hc));
+                r.add(up, -mu * nhi / (hc * hc));
+              }
               if (conv) flux(self, up, rho * nhi * 0.5 * (us + S.value(S.it, up)), 1.0 / hc, nhi, hc);
             }
           }
@@ -382,9 +451,11 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
               q[d] += side;
               const Affine uq = S.vel(c, q);
               const double ne = S.edgeAvg(c, d, p, side, kN);
-              const double a = vol * mu * ne / (hd * hd);
-              r.add(self, a);
-              r.add(uq, -a);
+              if (fixedPart) {
+                const double a = vol * mu * ne / (hd * hd);
+                r.add(self, a);
+                r.add(uq, -a);
+              }
               if (conv) {
                 // transport velocity (component d) on this edge: mean of the two d-faces
                 PetscInt a0[3] = {p[0], p[1], p[2]}, a1[3] = {p[0], p[1], p[2]};
@@ -398,30 +469,34 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
             }
           }
           // momentum exchange (semi-implicit part), sources, time derivative
-          const double beta = S.faceBeta(c, p);
-          double diag = vol * beta;
-          double rhs = vol * (S.faceAvg(c, p, kBetaUp + c) + S.faceAvg(c, p, kForce + c));
-          if (transient) {
-            diag += vol * rho * nf / s.dt;
-            rhs += vol * rho * S.faceAvg(c, p, kNOld) * S.value(S.old, self) / s.dt;
+          if (fixedPart) {
+            double diag = vol * S.faceBeta(c, p);
+            if (transient) diag += vol * rho * nf / s.dt;
+            r.addCol(lrow, diag);
+            r.addRhs(vol * (S.faceAvg(c, p, kBetaUp + c) + S.faceAvg(c, p, kForce + c)));
           }
-          r.addCol(lrow, diag);
-          r.rhs += rhs;
+          if (transient) {
+            r.part = kVariablePart;
+            r.addRhs(vol * rho * S.faceAvg(c, p, kNOld) * S.value(S.old, self) / s.dt);
+            r.part = kFixedPart;
+          }
           sink.row(lrow, c, r);
         }
         // ---- continuity: -div(n u) = -q, weighted by continuityScale
         r.clear();
         const PetscInt prow = lcell * 4 + 3;
-        const double sc = continuityScale(fluid_, S.h, S.medium(cell, kN), S.medium(cell, kBeta), s.dt);
-        for (int d = 0; d < 3; ++d) {
-          PetscInt lo[3] = {i, j, k}, hi[3] = {i, j, k};
-          lo[d] = cell[d];
-          hi[d] = cell[d] + 1;
-          r.add(S.vel(d, hi), -sc * S.faceAvg(d, hi, kN) / S.h[d]);
-          r.add(S.vel(d, lo), sc * S.faceAvg(d, lo, kN) / S.h[d]);
+        if (fixedPart) {
+          const double sc = continuityScale(fluid_, S.h, S.medium(cell, kN), S.medium(cell, kBeta), s.dt);
+          for (int d = 0; d < 3; ++d) {
+            PetscInt lo[3] = {i, j, k}, hi[3] = {i, j, k};
+            lo[d] = cell[d];
+            hi[d] = cell[d] + 1;
+            r.add(S.vel(d, hi), -sc * S.faceAvg(d, hi, kN) / S.h[d]);
+            r.add(S.vel(d, lo), sc * S.faceAvg(d, lo, kN) / S.h[d]);
+          }
+          r.addCol(prow, 0.0); // keep the diagonal in the pattern (fieldsplit, ILU)
+          r.addRhs(-sc * S.medium(cell, kMassSource));
         }
-        r.addCol(prow, 0.0); // keep the diagonal in the pattern (fieldsplit, ILU)
-        r.rhs -= sc * S.medium(cell, kMassSource);
         sink.row(prow, 3, r);
       }
   VecRestoreArrayRead(s.mediumLocal, &S.med);

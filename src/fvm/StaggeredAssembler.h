@@ -30,9 +30,11 @@ public:
   StaggeredAssembler(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc);
   ~StaggeredAssembler();
 
-  // A matrix holding exactly the pattern assemble() fills (values zero, assembled).
-  Mat createMatrix() const;
-  void assemble(Mat A, Vec b, const AssemblyState &s) const;
+  // Assemble A and b at state s. The first call (A null) creates A with exactly the
+  // pattern the emitter produces. refreshFixed: the medium or dt changed since the last
+  // call, so the Fixed part (everything but convection and the old time level) is
+  // re-emitted; otherwise only the Variable part is, and added to the stored Fixed values.
+  void assemble(Mat &A, Vec b, const AssemblyState &s, bool refreshFixed);
   // Row sets of the velocity and pressure unknowns (owned, global numbering).
   IS velocityRows() const { return isU_; }
   IS pressureRows() const { return isP_; }
@@ -42,17 +44,20 @@ public:
   const FlowBoundary &boundary() const { return bc_; }
 
 private:
-  template <class Sink> void emit(Sink &sink, const AssemblyState &s) const;
+  enum EmitParts { kEmitVariable, kEmitAll };
+  template <class Sink> void emit(Sink &sink, const AssemblyState &s, EmitParts parts) const;
+  void createAndAssemble(Mat &A, Vec b, const AssemblyState &s);
   const mesh::Grid &grid_;
   FluidProperties fluid_;
   FlowBoundary bc_;
-  // The pattern, from the symbolic pass: row r's sorted global columns are
-  // patternCols_[patternStart_[r] .. patternStart_[r+1]), and its emitted terms land in
-  // them at termSlot_[termStart_[r] .. termStart_[r+1]) (indices into that row), so an
-  // assembly accumulates each row and writes it whole with MatSetValuesRow.
-  std::vector<PetscInt> patternStart_, patternCols_;
-  std::vector<unsigned char> termSlot_;
-  std::vector<PetscInt> termStart_;
+  // From the first assembly: row r's values are [patternStart_[r], patternStart_[r+1])
+  // in sorted global column order; its emitted Fixed (p = 0) and Variable (p = 1) terms
+  // land at slot_[p][slotStart_[p][r] .. slotStart_[p][r+1]) (indices into that row).
+  // fixedVals_/fixedRhs_: the Fixed part at the last refresh.
+  std::vector<PetscInt> patternStart_;
+  std::vector<unsigned char> slot_[2];
+  std::vector<PetscInt> slotStart_[2];
+  std::vector<PetscScalar> fixedVals_, fixedRhs_;
   PetscInt rowStart_ = 0;
   IS isU_ = nullptr, isP_ = nullptr;
 };

@@ -1,4 +1,4 @@
-foreach(t poiseuille porous_slab mms rank_independence transient)
+foreach(t poiseuille porous_slab mms rank_independence transient preconditioner_choice)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE fibreperm_fvm)
 endforeach()
@@ -7,3 +7,4 @@ fibreperm_add_mpi_test(NAME fvm_porous_slab COMMAND test_porous_slab RANKS 1 2 3
 fibreperm_add_mpi_test(NAME fvm_mms COMMAND test_mms RANKS 1 2 LABELS fvm)
 fibreperm_add_mpi_test(NAME fvm_rank_independence COMMAND test_rank_independence RANKS 1 2 3 LABELS fvm)
 fibreperm_add_mpi_test(NAME fvm_transient COMMAND test_transient RANKS 1 2 LABELS fvm)
+fibreperm_add_mpi_test(NAME fvm_preconditioner_choice COMMAND test_preconditioner_choice RANKS 1 2 3 LABELS fvm)

@@ -383,6 +383,7 @@ public:
         .set("couple_interval", interval_)
         .set("max_cfl", maxCfl)
         .set("linear_iterations", (int)linear)
+        .set("velocity_preconditioner", solver_->velocityPreconditioner())
         .set("max_picard_iterations", maxPicard)
         .set("superficial_velocity", set_.inletVelocity)
         .set("viscosity", set_.fluid.viscosity)

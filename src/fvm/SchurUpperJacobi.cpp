@@ -1,0 +1,97 @@
+#include "fvm/SchurUpperJacobi.h"
+
+namespace fvm {
+
+namespace {
+constexpr PetscInt kPressure = 3; // unknowns are interleaved [u v w p] per cell
+}
+
+SchurUpperJacobi::SchurUpperJacobi(Mat A, BrinkmanSchur &schur) : A_(A), schur_(schur) {
+  MatCreateVecs(A_, &invDiag_, &z_);
+  VecDuplicate(z_, &t_);
+  PetscInt n;
+  VecGetLocalSize(z_, &n);
+  MPI_Comm comm;
+  PetscObjectGetComm((PetscObject)A_, &comm);
+  VecCreateMPI(comm, n / 4, PETSC_DETERMINE, &rp_);
+  VecDuplicate(rp_, &yp_);
+}
+
+SchurUpperJacobi::~SchurUpperJacobi() {
+  VecDestroy(&invDiag_);
+  VecDestroy(&z_);
+  VecDestroy(&t_);
+  VecDestroy(&rp_);
+  VecDestroy(&yp_);
+}
+
+void SchurUpperJacobi::attach(PC pc) {
+  PCSetType(pc, PCSHELL);
+  PCShellSetContext(pc, this);
+  PCShellSetSetUp(pc, setUp);
+  PCShellSetApply(pc, apply);
+  PCShellSetName(pc, "Schur upper factorisation, velocity block point Jacobi, Schur block Brinkman "
+                     "(no sub-matrices); inner solve -pressure_");
+}
+
+// Strided copies between the saddle-point layout and the pressure unknowns (the KSP's
+// work vectors carry no block size, so VecStrideGather/Scatter do not apply).
+static PetscErrorCode gatherPressure(Vec full, Vec p) {
+  const PetscScalar *f;
+  PetscScalar *q;
+  PetscInt n;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetLocalSize(p, &n));
+  PetscCall(VecGetArrayRead(full, &f));
+  PetscCall(VecGetArrayWrite(p, &q));
+  for (PetscInt i = 0; i < n; ++i) q[i] = f[4 * i + kPressure];
+  PetscCall(VecRestoreArrayWrite(p, &q));
+  PetscCall(VecRestoreArrayRead(full, &f));
+  PetscFunctionReturn(0);
+}
+static PetscErrorCode scatterPressure(Vec p, Vec full) {
+  const PetscScalar *q;
+  PetscScalar *f;
+  PetscInt n;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetLocalSize(p, &n));
+  PetscCall(VecGetArrayRead(p, &q));
+  PetscCall(VecGetArray(full, &f));
+  for (PetscInt i = 0; i < n; ++i) f[4 * i + kPressure] = q[i];
+  PetscCall(VecRestoreArray(full, &f));
+  PetscCall(VecRestoreArrayRead(p, &q));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SchurUpperJacobi::setUp(PC pc) {
+  void *ctx;
+  PetscFunctionBeginUser;
+  PetscCall(PCShellGetContext(pc, &ctx));
+  auto *self = static_cast<SchurUpperJacobi *>(ctx);
+  PetscCall(MatGetDiagonal(self->A_, self->invDiag_));
+  PetscScalar *d;
+  PetscInt n;
+  PetscCall(VecGetLocalSize(self->invDiag_, &n));
+  PetscCall(VecGetArray(self->invDiag_, &d));
+  for (PetscInt i = 0; i < n; ++i) d[i] = i % 4 == kPressure ? 0.0 : 1.0 / d[i]; // continuity rows: zero diagonal
+  PetscCall(VecRestoreArray(self->invDiag_, &d));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SchurUpperJacobi::apply(PC pc, Vec r, Vec y) {
+  void *ctx;
+  PetscFunctionBeginUser;
+  PetscCall(PCShellGetContext(pc, &ctx));
+  auto *self = static_cast<SchurUpperJacobi *>(ctx);
+  PetscCall(gatherPressure(r, self->rp_));
+  PetscCall(self->schur_.applyInverse(self->rp_, self->yp_));
+  PetscCall(VecSet(self->z_, 0.0));
+  PetscCall(scatterPressure(self->yp_, self->z_));
+  PetscCall(MatMult(self->A_, self->z_, self->t_)); // velocity rows: B^T y_p
+  PetscCall(VecWAXPY(self->z_, -1.0, self->t_, r));
+  PetscCall(VecPointwiseMult(y, self->invDiag_, self->z_));
+  PetscCall(scatterPressure(self->yp_, y));
+  PetscFunctionReturn(0);
+}
+
+} // namespace fvm

@@ -1,0 +1,98 @@
+// The solver's preconditioner choices, each against an independent value:
+//  * velocity block: the largest off-diagonal/diagonal ratio of the velocity rows,
+//    measured on the assembled matrix, equals the analytic 6a/(beta + 6a) (a = mu/h^2)
+//    of a Darcy box without convection, so point Jacobi is chosen; in clear fluid the
+//    viscous rows give exactly 1, so AMG is;
+//  * the direct Schur application (SchurUpperJacobi) is the field split's operator:
+//    the same Picard and linear iteration counts and the same solution as
+//    PCFIELDSPLIT to round-off, on a convective Darcy box like bench C.
+#include "FlowCase.h"
+
+using namespace testing_fp;
+
+namespace {
+const double kMu = 1e-3, kRho = 1000, kK = 1.12e-10, kU = 0.01;
+
+mesh::GridSpec box() { // bench C's cell size (50 um) on a 20 x 8 x 8 grid, slip sides
+  mesh::GridSpec g;
+  g.cells = {20, 8, 8};
+  g.length = {1e-3, 4e-4, 4e-4};
+  g.sideY = g.sideZ = mesh::SideKind::Slip;
+  return g;
+}
+
+struct Outcome {
+  fvm::SolveReport rep;
+  std::string pc;
+  double ratio;
+  bool direct;
+  std::vector<std::vector<double>> x;
+};
+
+Outcome solve(bool porous, bool convection, bool direct) {
+  fvm::FlowBoundary bc;
+  bc.inletSuperficial = [](double, double) { return kU; };
+  fvm::SolverSettings s;
+  s.picardRtol = 1e-10;
+  s.linearRtol = 1e-10;
+  s.directSchur = direct;
+  FlowCase fc(box(), {kRho, kMu, convection}, bc, s);
+  fc.medium->setClearFluid();
+  if (porous) fc.medium->forEachCell([](double, double, double, PetscScalar *v) { v[fvm::kBeta] = kMu / kK; });
+  Outcome o;
+  o.rep = fc.solver->solveSteady(*fc.medium);
+  o.pc = fc.solver->velocityPreconditioner();
+  o.ratio = fc.solver->velocityOffDiagonal();
+  o.direct = fc.solver->directSchur();
+  for (int c = 0; c < 4; ++c) o.x.push_back(fvm::gatherNatural(fc.grid->dm(), fc.solver->state(), c));
+  return o;
+}
+} // namespace
+
+int main(int argc, char **argv) {
+  PetscInitialize(&argc, &argv, nullptr, nullptr);
+  Checker ck;
+  {
+    const double a = kMu / (5e-5 * 5e-5), want = 6 * a / (kMu / kK + 6 * a);
+    Outcome o = solve(true, false, true);
+    say("Darcy box, no convection: velocity block %s, ratio %.12g (analytic %.12g), direct %d\n", o.pc.c_str(),
+        o.ratio, want, (int)o.direct);
+    ck.below("Darcy box: |measured ratio / (6a/(beta+6a)) - 1|", std::fabs(o.ratio / want - 1), 1e-12);
+    ck.equal("Darcy box: point Jacobi chosen (1 = yes)", o.pc == "jacobi", 1);
+    ck.equal("Darcy box: Schur upper factorisation applied directly (1 = yes)", o.direct, 1);
+    ck.equal("Darcy box: converged (1 = yes)", o.rep.converged, 1);
+  }
+  {
+    Outcome o = solve(false, false, true);
+    say("clear fluid, no convection: velocity block %s, ratio %.12g, direct %d\n", o.pc.c_str(), o.ratio,
+        (int)o.direct);
+    ck.below("clear fluid: |ratio - 1| (viscous rows: off-diagonal sum = diagonal)", std::fabs(o.ratio - 1), 1e-12);
+    ck.equal("clear fluid: AMG chosen (1 = yes)", o.pc == "hypre", 1);
+    ck.equal("clear fluid: field split used (1 = yes)", !o.direct, 1);
+  }
+  {
+    Outcome d = solve(true, true, true), f = solve(true, true, false);
+    say("convective Darcy box: direct %d Picard %d linear %d; field split %d Picard %d linear %d\n", (int)d.direct,
+        d.rep.picardIterations, d.rep.linearIterations, (int)f.direct, f.rep.picardIterations,
+        f.rep.linearIterations);
+    ck.equal("convective box: direct application used (1 = yes)", d.direct && !f.direct, 1);
+    ck.equal("convective box: both converged (1 = yes)", d.rep.converged && f.rep.converged, 1);
+    ck.equal("convective box: Picard iterations, direct vs field split", d.rep.picardIterations,
+             f.rep.picardIterations);
+    ck.equal("convective box: linear iterations, direct vs field split", d.rep.linearIterations,
+             f.rep.linearIterations);
+    double worst = 0;
+    for (int c = 0; c < 4; ++c) {
+      double scale = 0, diff = 0;
+      for (size_t i = 0; i < d.x[c].size(); ++i) {
+        scale = std::max(scale, std::fabs(f.x[c][i]));
+        diff = std::max(diff, std::fabs(d.x[c][i] - f.x[c][i]));
+      }
+      if (c == 0 || c == 3) worst = std::max(worst, diff / scale); // v, w vanish (slip box)
+    }
+    ck.below("convective box: max relative difference of u and p, direct vs field split", worst, 1e-10);
+  }
+  int rc = ck.finish();
+  PetscFinalize();
+  return rc;
+}
