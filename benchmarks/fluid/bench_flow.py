@@ -26,7 +26,7 @@ for nx in (32, 64) + (() if args.quick else (128,)):
     cases.append((f"slab_{nx}x{nx//2}x{nx//2}", slab(nx)))
     cases.append((f"slab_{nx}x{nx//2}x{nx//2}_stokes", slab(nx) + ["-flow_convection", "false"]))
 
-stage_events = ["FlowAssemble", "FlowSchurUpdate", "PCSetUp", "PCApply", "KSPSolve", "MatMult"]
+stage_events = ["FlowCreateMatrix", "FlowAssemble", "FlowSchurUpdate", "PCSetUp", "PCApply", "KSPSolve", "MatMult"]
 rows = []
 for name, opts in cases:
     for n in args.ranks:
@@ -53,7 +53,7 @@ for name, opts in cases:
         rows.append(row)
         print(f"{name:28s} np{n}: solve {row['solve_s']:7.3f} s  {row['unknowns_per_s']:9.3g} unknowns/s  "
               f"picard {row['picard']:2d}  linear {row['linear']:4d}  dp err {row['darcy_rel_error']:+.2e}  "
-              f"[assemble {ev['FlowAssemble']:.2f} s, PCSetUp {ev['PCSetUp']:.2f} s, PCApply {ev['PCApply']:.2f} s]")
+              f"[create matrix {ev['FlowCreateMatrix']:.2f} s, assemble {ev['FlowAssemble']:.2f} s, PCSetUp {ev['PCSetUp']:.2f} s, PCApply {ev['PCApply']:.2f} s]")
         sys.stdout.flush()
 if rows:
     with open(args.csv, "w", newline="") as f:

@@ -10,11 +10,12 @@
 namespace fvm {
 namespace {
 struct Events {
-  PetscLogEvent assemble, schur, residual;
+  PetscLogEvent assemble, create, schur, residual;
   Events() {
     PetscClassId id;
     PetscClassIdRegister("fibreperm flow", &id);
     PetscLogEventRegister("FlowAssemble", id, &assemble);
+    PetscLogEventRegister("FlowCreateMatrix", id, &create);
     PetscLogEventRegister("FlowSchurUpdate", id, &schur);
     PetscLogEventRegister("FlowResidual", id, &residual);
   }
@@ -280,10 +281,13 @@ void FlowSolver::assemble(Medium &medium, double dt) {
   if (xmax == 0) iterate = plugFlowLocal(); // a steady solve from rest
   linearisedAbout_ = iterate == xLocal_ ? x_ : plug_;
   AssemblyState st{medLocal_, iterate, dt > 0 ? oldLocal_ : nullptr, dt};
-  PetscLogEventBegin(events().assemble, 0, 0, 0, 0);
-  // The Fixed part (all but convection and the old level) only when medium or dt changed.
-  asm_.assemble(A_, b_, st, !(ms == fixedMedium_) || dt != fixedDt_); // A_ is created by the first call
-  PetscLogEventEnd(events().assemble, 0, 0, 0, 0);
+  // The first call creates A_ from the pattern it records (its own log event); later
+  // ones re-emit the Fixed part (all but convection and the old level) only when
+  // the medium or dt changed.
+  const PetscLogEvent ev = A_ ? events().assemble : events().create;
+  PetscLogEventBegin(ev, 0, 0, 0, 0);
+  asm_.assemble(A_, b_, st, !(ms == fixedMedium_) || dt != fixedDt_);
+  PetscLogEventEnd(ev, 0, 0, 0, 0);
   fixedMedium_ = ms;
   fixedDt_ = dt;
   assembledMedium_ = dt == 0 ? ms : Stamp{};

@@ -324,11 +324,43 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
   emit(rec, s, kEmitAll);
   VecRestoreArray(b, &rec.b);
   ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf);
-  MatCreate(grid_.decomposition().comm(), &A);
-  MatSetSizes(A, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE);
-  MatSetType(A, MATAIJ);
-  MatSeqAIJSetPreallocationCSR(A, patternStart_.data(), cols.data(), values.data());
-  MatMPIAIJSetPreallocationCSR(A, patternStart_.data(), cols.data(), values.data());
+  // The matrix is built on these arrays, not a copy of them (one rank: bench C's 100 MB
+  // copy and its first-touch page faults, about 0.35 s, avoided); with several ranks
+  // split into the diagonal block (local columns) and the rest (global columns).
+  MPI_Comm comm = grid_.decomposition().comm();
+  PetscMPIInt size;
+  MPI_Comm_size(comm, &size);
+  for (int p = 0; p < 2; ++p) {
+    matI_[p].clear();
+    matJ_[p].clear();
+    matA_[p].clear();
+  }
+  if (size == 1) {
+    matI_[0] = patternStart_;
+    matJ_[0] = std::move(cols);
+    matA_[0] = std::move(values);
+    MatCreateSeqAIJWithArrays(comm, nloc, nloc, matI_[0].data(), matJ_[0].data(), matA_[0].data(), &A);
+  } else {
+    for (int p = 0; p < 2; ++p) {
+      matI_[p].assign(nloc + 1, 0);
+      matJ_[p].reserve(cols.size() * (p ? 1 : 4) / 4);
+      matA_[p].reserve(cols.size() * (p ? 1 : 4) / 4);
+    }
+    const PetscInt cstart = rowStart_, cend = rowStart_ + nloc;
+    for (PetscInt r = 0; r < nloc; ++r) {
+      for (PetscInt e = patternStart_[r]; e < patternStart_[r + 1]; ++e) {
+        const bool diag = cols[e] >= cstart && cols[e] < cend;
+        matJ_[!diag].push_back(diag ? cols[e] - cstart : cols[e]);
+        matA_[!diag].push_back(values[e]);
+      }
+      for (int p = 0; p < 2; ++p) matI_[p][r + 1] = (PetscInt)matJ_[p].size();
+    }
+    std::vector<PetscInt>().swap(cols);
+    std::vector<PetscScalar>().swap(values);
+    MatCreateMPIAIJWithSplitArrays(comm, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE, matI_[0].data(),
+                                   matJ_[0].data(), matA_[0].data(), matI_[1].data(), matJ_[1].data(),
+                                   matA_[1].data(), &A);
+  }
   MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);
 }
 

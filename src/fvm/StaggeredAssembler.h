@@ -31,7 +31,8 @@ public:
   ~StaggeredAssembler();
 
   // Assemble A and b at state s. The first call (A null) creates A with exactly the
-  // pattern the emitter produces. refreshFixed: the medium or dt changed since the last
+  // pattern the emitter produces, on arrays the assembler owns: A must be destroyed
+  // before the assembler. refreshFixed: the medium or dt changed since the last
   // call, so the Fixed part (everything but convection and the old time level) is
   // re-emitted; otherwise only the Variable part is, and added to the stored Fixed values.
   void assemble(Mat &A, Vec b, const AssemblyState &s, bool refreshFixed);
@@ -58,6 +59,10 @@ private:
   std::vector<unsigned char> slot_[2];
   std::vector<PetscInt> slotStart_[2];
   std::vector<PetscScalar> fixedVals_, fixedRhs_;
+  // The matrix's own storage (MatCreate*AIJWithArrays; freed after it, with the
+  // assembler): CSR of the diagonal block [0] (one rank: all of it) and the rest [1].
+  std::vector<PetscInt> matI_[2], matJ_[2];
+  std::vector<PetscScalar> matA_[2];
   PetscInt rowStart_ = 0;
   IS isU_ = nullptr, isP_ = nullptr;
 };
