@@ -25,13 +25,24 @@ bool OptionReader::given(const char *name) const {
   return has;
 }
 
+namespace {
+// A malformed value makes PETSc's option getters print a traceback before they return
+// the error; the caller turns it into one InputError line, so keep PETSc quiet.
+template <class Get> PetscErrorCode quietly(Get get) {
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  const PetscErrorCode ierr = get();
+  PetscPopErrorHandler();
+  return ierr;
+}
+} // namespace
+
 double OptionReader::real(const char *name, double def, const char *unit, const char *help, double lo, double hi,
                           bool loOpen) {
   record(name, unit, fmt(def), help);
   if (helpOnly_) return def;
   PetscReal v = def;
   PetscBool set = PETSC_FALSE;
-  if (PetscOptionsGetReal(nullptr, nullptr, name, &v, &set))
+  if (quietly([&] { return PetscOptionsGetReal(nullptr, nullptr, name, &v, &set); }))
     throw InputError(std::string(name) + ": expected a number");
   if (!std::isfinite(v)) throw InputError(std::string(name) + ": value must be finite");
   if ((loOpen ? v <= lo : v < lo) || v > hi) {
@@ -48,7 +59,7 @@ int OptionReader::integer(const char *name, int def, const char *help, int lo, i
   if (helpOnly_) return def;
   PetscInt v = def;
   PetscBool set;
-  if (PetscOptionsGetInt(nullptr, nullptr, name, &v, &set)) throw InputError(std::string(name) + ": expected an integer");
+  if (quietly([&] { return PetscOptionsGetInt(nullptr, nullptr, name, &v, &set); })) throw InputError(std::string(name) + ": expected an integer");
   if (v < lo || v > hi)
     throw InputError(std::string(name) + " = " + std::to_string(v) + " is out of range: it must be >= " +
                      std::to_string(lo) + (hi < 2147483647 ? " and <= " + std::to_string(hi) : ""));
@@ -59,7 +70,7 @@ bool OptionReader::flag(const char *name, bool def, const char *help) {
   record(name, "", def ? "true" : "false", help);
   if (helpOnly_) return def;
   PetscBool v = def ? PETSC_TRUE : PETSC_FALSE, set;
-  if (PetscOptionsGetBool(nullptr, nullptr, name, &v, &set))
+  if (quietly([&] { return PetscOptionsGetBool(nullptr, nullptr, name, &v, &set); }))
     throw InputError(std::string(name) + ": expected true or false");
   return v;
 }
@@ -87,7 +98,8 @@ std::array<double, 3> OptionReader::real3(const char *name, std::array<double, 3
   PetscReal v[3] = {def[0], def[1], def[2]};
   PetscInt n = 3;
   PetscBool set = PETSC_FALSE;
-  PetscOptionsGetRealArray(nullptr, nullptr, name, v, &n, &set);
+  if (quietly([&] { return PetscOptionsGetRealArray(nullptr, nullptr, name, v, &n, &set); }))
+    throw InputError(std::string(name) + ": expected three comma-separated numbers Lx,Ly,Lz");
   if (set && n != 3) throw InputError(std::string(name) + ": expected three comma-separated numbers Lx,Ly,Lz");
   for (double x : v)
     if (!std::isfinite(x) || (loOpen ? x <= lo : x < lo))

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Every bad input is refused: non-zero exit, one line naming the option, and no
-# summary.json. A valid run is the control: it must succeed and write one.
+# Every bad input is refused: non-zero exit, one line naming the option (no PETSc
+# traceback), and no summary.json. A valid run is the control: it must succeed and write one.
 set -u
 exe=${FIBREPERM_EXE:?}
 src=${FIBREPERM_SOURCE_DIR:?}
@@ -14,7 +14,8 @@ expect_refused() { # expect_refused "<text the error must contain>" args...
   local out="$work/o$RANDOM"
   run -options_file "$src/input/permeability.opts" -output_dir "$out" "$@" >"$work/stdout" 2>"$work/stderr"
   local rc=$?
-  if [ $rc -ne 0 ] && grep -q -- "$want" "$work/stderr" && [ ! -e "$out/summary.json" ] && [ "$(grep -c 'fibreperm: error' "$work/stderr")" -eq 1 ]; then
+  if [ $rc -ne 0 ] && grep -q -- "$want" "$work/stderr" && [ ! -e "$out/summary.json" ] && [ "$(grep -c 'fibreperm: error' "$work/stderr")" -eq 1 ] \
+     && ! grep -q 'PETSC ERROR' "$work/stderr"; then
     pass=$((pass+1)); echo "PASS refused ($*): $(grep 'fibreperm: error' "$work/stderr")"
   else
     fail=$((fail+1)); echo "FAIL ($*): rc=$rc, wanted '$want'"; cat "$work/stderr" | head -5
@@ -40,6 +41,11 @@ expect_refused "-da_grid_y" -da_grid_y 40
 expect_refused "-fibre_length" -fibre_length 0.01
 expect_refused "-couple_voidfraction" -couple_voidfraction exactly
 expect_refused "-fibre_arrangement" -fibre_arrangement triangular
+# malformed values: a number, an integer, a flag, a triple
+expect_refused "-fluid_viscosity: expected a number" -fluid_viscosity abc
+expect_refused "-da_grid_x: expected an integer" -da_grid_x 1.5
+expect_refused "-flow_schur_direct: expected true or false" -flow_schur_direct maybe
+expect_refused "-domain_size: expected three" -domain_size a,b,c
 # DEM scene: a step above the critical one, and an option of another scene
 expect_refused_in() { # expect_refused_in <opts file> "<text>" args...
   local file=$1 want=$2; shift 2
