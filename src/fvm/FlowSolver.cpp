@@ -334,6 +334,15 @@ void FlowSolver::prepare(Medium &medium) {
   setupKsp(0.0);
 }
 
+// A PETSc error inside the solve (its message is printed above) ends the solve with a
+// reason instead of being taken for a converged or diverged iteration.
+bool FlowSolver::linearSolve(SolveReport &rep) {
+  const PetscErrorCode ierr = KSPSolve(ksp_, b_, x_);
+  if (ierr) rep.reason = "flow: the linear solve stopped with PETSc error " + std::to_string((int)ierr) +
+                         " (message above)";
+  return ierr == 0;
+}
+
 SolveReport FlowSolver::solveSteady(Medium &medium) { return solve(medium, 0.0); }
 SolveReport FlowSolver::step(Medium &medium, double dt) { return solve(medium, dt); }
 
@@ -365,7 +374,7 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
       // under the true residual's floor.) The weighted continuity rows make ||b|| a
       // fair scale for the mass defect too.
       KSPSetTolerances(ksp_, set_.linearRtol, set_.linearRtol * bnorm, PETSC_DEFAULT, set_.linearMaxIt);
-      KSPSolve(ksp_, b_, x_);
+      if (!linearSolve(rep)) return rep;
       PetscInt its;
       KSPGetIterationNumber(ksp_, &its);
       rep.linearIterations += (int)its;
@@ -393,7 +402,7 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
     // Inexact Picard: each linear solve only needs to beat the nonlinear target.
     if (!linear) KSPSetTolerances(ksp_, std::max(set_.linearRtol, set_.picardLinearRtol), 0.1 * set_.picardRtol * bnorm, PETSC_DEFAULT,
                                   set_.linearMaxIt);
-    KSPSolve(ksp_, b_, x_);
+    if (!linearSolve(rep)) return rep;
     KSPConvergedReason reason;
     KSPGetConvergedReason(ksp_, &reason);
     PetscInt its;

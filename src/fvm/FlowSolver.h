@@ -95,6 +95,7 @@ public:
 
 private:
   SolveReport solve(Medium &medium, double dt);
+  bool linearSolve(SolveReport &rep); // KSPSolve(b_ -> x_); false (and rep.reason) on a PETSc error
   void configureKsp();
   void setupKsp(double dt);
   // Assemble A and b at the current state unless neither the medium nor the iterate

@@ -34,32 +34,23 @@ void SchurUpperJacobi::attach(PC pc) {
                      "(no sub-matrices); inner solve -pressure_");
 }
 
-// Strided copies between the saddle-point layout and the pressure unknowns (the KSP's
-// work vectors carry no block size, so VecStrideGather/Scatter do not apply).
-static PetscErrorCode gatherPressure(Vec full, Vec p) {
-  const PetscScalar *f;
-  PetscScalar *q;
+// Strided copy between the saddle-point layout and the pressure unknowns, either way
+// (the KSP's work vectors carry no block size, so VecStrideGather/Scatter do not apply).
+enum class Direction { ToPressure, ToFull };
+static PetscErrorCode copyPressure(Vec from, Vec to, Direction dir) {
+  const PetscScalar *src;
+  PetscScalar *dst;
   PetscInt n;
   PetscFunctionBeginUser;
-  PetscCall(VecGetLocalSize(p, &n));
-  PetscCall(VecGetArrayRead(full, &f));
-  PetscCall(VecGetArrayWrite(p, &q));
-  for (PetscInt i = 0; i < n; ++i) q[i] = f[4 * i + kPressure];
-  PetscCall(VecRestoreArrayWrite(p, &q));
-  PetscCall(VecRestoreArrayRead(full, &f));
-  PetscFunctionReturn(0);
-}
-static PetscErrorCode scatterPressure(Vec p, Vec full) {
-  const PetscScalar *q;
-  PetscScalar *f;
-  PetscInt n;
-  PetscFunctionBeginUser;
-  PetscCall(VecGetLocalSize(p, &n));
-  PetscCall(VecGetArrayRead(p, &q));
-  PetscCall(VecGetArray(full, &f));
-  for (PetscInt i = 0; i < n; ++i) f[4 * i + kPressure] = q[i];
-  PetscCall(VecRestoreArray(full, &f));
-  PetscCall(VecRestoreArrayRead(p, &q));
+  PetscCall(VecGetLocalSize(dir == Direction::ToPressure ? to : from, &n));
+  PetscCall(VecGetArrayRead(from, &src)); // PCApply's input is read-locked
+  PetscCall(VecGetArray(to, &dst));
+  for (PetscInt i = 0; i < n; ++i) {
+    if (dir == Direction::ToPressure) dst[i] = src[4 * i + kPressure];
+    else dst[4 * i + kPressure] = src[i];
+  }
+  PetscCall(VecRestoreArray(to, &dst));
+  PetscCall(VecRestoreArrayRead(from, &src));
   PetscFunctionReturn(0);
 }
 
@@ -83,14 +74,14 @@ PetscErrorCode SchurUpperJacobi::apply(PC pc, Vec r, Vec y) {
   PetscFunctionBeginUser;
   PetscCall(PCShellGetContext(pc, &ctx));
   auto *self = static_cast<SchurUpperJacobi *>(ctx);
-  PetscCall(gatherPressure(r, self->rp_));
+  PetscCall(copyPressure(r, self->rp_, Direction::ToPressure));
   PetscCall(self->schur_.applyInverse(self->rp_, self->yp_));
   PetscCall(VecSet(self->z_, 0.0));
-  PetscCall(scatterPressure(self->yp_, self->z_));
+  PetscCall(copyPressure(self->yp_, self->z_, Direction::ToFull));
   PetscCall(MatMult(self->A_, self->z_, self->t_)); // velocity rows: B^T y_p
   PetscCall(VecWAXPY(self->z_, -1.0, self->t_, r));
   PetscCall(VecPointwiseMult(y, self->invDiag_, self->z_));
-  PetscCall(scatterPressure(self->yp_, y));
+  PetscCall(copyPressure(self->yp_, y, Direction::ToFull));
   PetscFunctionReturn(0);
 }
 
