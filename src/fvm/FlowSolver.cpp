@@ -108,6 +108,11 @@ void FlowSolver::configureKsp() {
   PCFieldSplitSetIS(pc, "velocity", asm_.velocityRows());
   PCFieldSplitSetIS(pc, "pressure", asm_.pressureRows());
   KSPSetFromOptions(ksp_);
+  // The assembler leaves rows without a Variable part as they are, so A and b must come
+  // back from a solve unchanged: -flow_ksp_diagonal_scale is undone after each solve.
+  PetscBool scaled;
+  KSPGetDiagonalScale(ksp_, &scaled);
+  if (scaled) KSPSetDiagonalScaleFix(ksp_, PETSC_TRUE);
   // Relative tolerances measure the reduction of the current residual, so a
   // Picard step that starts close to the answer does not over-solve.
   KSPConvergedDefaultSetUIRNorm(ksp_);
