@@ -75,7 +75,7 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
                  : scheme == "central_deferred" ? fvm::FluidProperties::Convection::CentralDeferred
                                                 : fvm::FluidProperties::Convection::Hybrid;
   opt.group("Flow solver");
-  solver.linearRtol = opt.real("-flow_linear_rtol", 1e-8, "", "relative tolerance of each saddle-point solve", 0, 1, true);
+  solver.linearRtol = opt.real("-flow_linear_rtol", 1e-8, "", "relative tolerance of each saddle-point solve (a steady solve's last one ends at ||r|| <= rtol ||b||)", 0, 1, true);
   solver.linearMaxIt = opt.integer("-flow_linear_max_it", 500, "iteration cap of each saddle-point solve", 1);
   solver.picardRtol = opt.real("-flow_picard_rtol", 1e-8, "", "steady solve: nonlinear residual target", 0, 1, true);
   solver.picardLinearRtol = opt.real("-flow_picard_linear_rtol", 1e-3, "",
