@@ -10,14 +10,13 @@
 namespace fvm {
 namespace {
 struct Events {
-  PetscLogEvent assemble, create, schur, residual;
+  PetscLogEvent assemble, create, schur;
   Events() {
     PetscClassId id;
     PetscClassIdRegister("fibreperm flow", &id);
     PetscLogEventRegister("FlowAssemble", id, &assemble);
     PetscLogEventRegister("FlowCreateMatrix", id, &create);
     PetscLogEventRegister("FlowSchurUpdate", id, &schur);
-    PetscLogEventRegister("FlowResidual", id, &residual);
   }
 };
 const Events &events() {

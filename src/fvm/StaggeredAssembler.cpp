@@ -335,11 +335,10 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
     matJ_[p].clear();
     matA_[p].clear();
   }
-  if (size == 1) {
-    matI_[0] = patternStart_;
+  if (size == 1) { // the row starts are patternStart_ itself
     matJ_[0] = std::move(cols);
     matA_[0] = std::move(values);
-    MatCreateSeqAIJWithArrays(comm, nloc, nloc, matI_[0].data(), matJ_[0].data(), matA_[0].data(), &A);
+    MatCreateSeqAIJWithArrays(comm, nloc, nloc, patternStart_.data(), matJ_[0].data(), matA_[0].data(), &A);
   } else {
     for (int p = 0; p < 2; ++p) {
       matI_[p].assign(nloc + 1, 0);

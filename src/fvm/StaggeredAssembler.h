@@ -60,7 +60,8 @@ private:
   std::vector<PetscInt> slotStart_[2];
   std::vector<PetscScalar> fixedVals_, fixedRhs_;
   // The matrix's own storage (MatCreate*AIJWithArrays; freed after it, with the
-  // assembler): CSR of the diagonal block [0] (one rank: all of it) and the rest [1].
+  // assembler): CSR of the diagonal block [0] (one rank: all of it, with patternStart_
+  // as its row starts) and the rest [1].
   std::vector<PetscInt> matI_[2], matJ_[2];
   std::vector<PetscScalar> matA_[2];
   PetscInt rowStart_ = 0;
