@@ -162,6 +162,9 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY);
   MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY);
   KSPSetOperators(inner_, L_, L_);
+  // Set up now, not at the first application: PCMG reads its level options
+  // (-pressure_mg_levels_*) here, before the run checks for unused options.
+  KSPSetUp(inner_);
 }
 
 void BrinkmanSchur::attach(PC pc) {

@@ -41,7 +41,9 @@ if s:
     err = s["tip_deflection_m"] / s["beam_theory_deflection_m"] - 1
     check(abs(err) < 0.03, f"cantilever tip {s['tip_deflection_m']:.5g} m vs beam theory {s['beam_theory_deflection_m']:.5g} m ({err:+.2e}, 3 %)")
 # The fluid scene with each pressure-block multigrid: Darcy drop within 0.5 %, fields for ParaView.
-for extra in ([], ["-pressure_pc_type", "mg", "-pressure_pc_mg_levels", "3"], ["-pressure_pc_type", "gamg"]):
+# A level option (read only when the multigrid is set up) must be accepted, not called unused.
+for extra in ([], ["-pressure_pc_type", "mg", "-pressure_pc_mg_levels", "3", "-pressure_mg_levels_pc_type", "jacobi"],
+              ["-pressure_pc_type", "gamg"]):
     s, out = run("porous_slab.opts", *extra)
     tag = " ".join(extra) or "default hypre"
     check(s is not None and s["converged"], f"porous_slab ({tag}) converged")
