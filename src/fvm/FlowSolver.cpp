@@ -54,8 +54,7 @@ FlowSolver::FlowSolver(const mesh::Grid &grid, const FluidProperties &fluid, con
   DMCreateGlobalVector(grid_.dm(), &x_);
   VecDuplicate(x_, &b_);
   VecDuplicate(x_, &r_);
-  DMCreateLocalVector(grid_.dm(), &xLocal_);
-  DMCreateLocalVector(grid_.dm(), &oldLocal_);
+  DMCreateLocalVector(grid_.dm(), &xLocal_); // oldLocal_: at the first time step
   VecSet(x_, 0.0);
   if (settings.brinkmanSchur) schur_ = std::make_unique<BrinkmanSchur>(grid, fluid);
   configureKsp();
@@ -70,8 +69,6 @@ FlowSolver::~FlowSolver() {
   VecDestroy(&xLocal_);
   VecDestroy(&oldLocal_);
   VecDestroy(&medLocal_);
-  VecDestroy(&plug_);
-  VecDestroy(&plugLocal_);
 }
 
 void FlowSolver::configureKsp() {
@@ -225,7 +222,8 @@ void FlowSolver::setupKsp(double dt) {
     // The Oseen term of the state the operator was linearised about (the plug flow
     // when a steady solve starts from rest: x = 0 would drop it and leave the
     // preconditioner without convection, 234 -> 417 iterations on the 32^3 slab).
-    schur_->setConvectionRate(conv ? set_.schurConvectionWeight * convectiveRate(linearisedAbout_) : 0.0);
+    const double rate = linearisedRate_ >= 0 ? linearisedRate_ : convectiveRate(x_);
+    schur_->setConvectionRate(conv ? set_.schurConvectionWeight * rate : 0.0);
     schur_->update(medLocal_, dt);
     PetscLogEventEnd(events().schur, 0, 0, 0, 0);
   }
@@ -285,8 +283,14 @@ void FlowSolver::assemble(Medium &medium, double dt) {
   Vec iterate = xLocal_;
   PetscReal xmax = 1;
   if (dt == 0 && asm_.fluid().convection && asm_.fluid().density > 0) VecNorm(x_, NORM_INFINITY, &xmax);
-  if (xmax == 0) iterate = plugFlowLocal(); // a steady solve from rest
-  linearisedAbout_ = iterate == xLocal_ ? x_ : plug_;
+  Vec plug = nullptr, plugLocal = nullptr;
+  if (xmax == 0) { // a steady solve from rest; the plug flow lives in the DM's pool only while needed
+    DMGetGlobalVector(grid_.dm(), &plug);
+    DMGetLocalVector(grid_.dm(), &plugLocal);
+    plugFlow(plug, plugLocal);
+    iterate = plugLocal;
+  }
+  linearisedRate_ = plug ? convectiveRate(plug) : -1;
   AssemblyState st{medLocal_, iterate, dt > 0 ? oldLocal_ : nullptr, dt};
   // The first call creates A_ from the pattern it records (its own log event); later
   // ones re-emit the Fixed part (all but convection and the old level) only when
@@ -295,6 +299,10 @@ void FlowSolver::assemble(Medium &medium, double dt) {
   PetscLogEventBegin(ev, 0, 0, 0, 0);
   asm_.assemble(A_, b_, st, !(ms == fixedMedium_) || dt != fixedDt_);
   PetscLogEventEnd(ev, 0, 0, 0, 0);
+  if (plug) {
+    DMRestoreLocalVector(grid_.dm(), &plugLocal);
+    DMRestoreGlobalVector(grid_.dm(), &plug);
+  }
   fixedMedium_ = ms;
   fixedDt_ = dt;
   assembledMedium_ = dt == 0 ? ms : Stamp{};
@@ -305,16 +313,12 @@ void FlowSolver::assemble(Medium &medium, double dt) {
 // first Picard step then only reaches the Stokes solution (bench C: residual 0.2
 // after it). Linearising about the inlet's plug flow, u = U_inlet(y, z) / n_face,
 // keeps it; the solve itself still starts from rest.
-Vec FlowSolver::plugFlowLocal() {
-  if (!plug_) {
-    DMCreateGlobalVector(grid_.dm(), &plug_);
-    DMCreateLocalVector(grid_.dm(), &plugLocal_);
-  }
+void FlowSolver::plugFlow(Vec plug, Vec plugLocal) const {
   PetscScalar ****u;
   const PetscScalar ****m;
   DM mdm;
   VecGetDM(medLocal_, &mdm);
-  DMDAVecGetArrayDOF(grid_.dm(), plug_, &u);
+  DMDAVecGetArrayDOF(grid_.dm(), plug, &u);
   DMDAVecGetArrayDOFRead(mdm, medLocal_, &m);
   const mesh::Int3 s = grid_.ownedStart(), c = grid_.ownedCount();
   const PetscInt nx = grid_.cells()[0];
@@ -326,9 +330,8 @@ Vec FlowSolver::plugFlowLocal() {
         u[k][j][i][1] = u[k][j][i][2] = u[k][j][i][3] = 0;
       }
   DMDAVecRestoreArrayDOFRead(mdm, medLocal_, &m);
-  DMDAVecRestoreArrayDOF(grid_.dm(), plug_, &u);
-  DMGlobalToLocal(grid_.dm(), plug_, INSERT_VALUES, plugLocal_);
-  return plugLocal_;
+  DMDAVecRestoreArrayDOF(grid_.dm(), plug, &u);
+  DMGlobalToLocal(grid_.dm(), plug, INSERT_VALUES, plugLocal);
 }
 
 void FlowSolver::prepare(Medium &medium) {
@@ -353,7 +356,10 @@ SolveReport FlowSolver::step(Medium &medium, double dt) { return solve(medium, d
 SolveReport FlowSolver::solve(Medium &medium, double dt) {
   SolveReport rep;
   if (!medLocal_) DMCreateLocalVector(medium.dm(), &medLocal_);
-  if (dt > 0) DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, oldLocal_);
+  if (dt > 0) {
+    if (!oldLocal_) DMCreateLocalVector(grid_.dm(), &oldLocal_);
+    DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, oldLocal_);
+  }
   const bool linear = !(asm_.fluid().convection && asm_.fluid().density > 0) && !update_;
   for (int it = 0;; ++it) {
     if (update_) update_(x_, medium);

@@ -105,17 +105,18 @@ private:
   double velocityOffDiagonalRatio() const;
   void chooseVelocityPreconditioner();
   bool directSchurApplies() const;
-  // The inlet's plug flow (u = U_inlet / n on every x-face), ghosted: the state a steady
-  // solve from rest linearises convection about.
-  Vec plugFlowLocal();
+  // The inlet's plug flow (u = U_inlet / n on every x-face) into plug and, ghosted,
+  // plugLocal: the state a steady solve from rest linearises convection about.
+  void plugFlow(Vec plug, Vec plugLocal) const;
   const mesh::Grid &grid_;
   StaggeredAssembler asm_;
   SolverSettings set_;
   Mat A_ = nullptr;
   Vec x_ = nullptr, b_ = nullptr, r_ = nullptr;
   Vec xLocal_ = nullptr, oldLocal_ = nullptr, medLocal_ = nullptr;
-  Vec plug_ = nullptr, plugLocal_ = nullptr;
-  Vec linearisedAbout_ = nullptr; // x_ or plug_: what the last assembly linearised convection about
+  // Convective rate (convectiveRate) of what the last assembly linearised about:
+  // the plug flow's, or -1 for x_ itself (evaluated when needed).
+  double linearisedRate_ = -1;
   KSP ksp_ = nullptr;
   std::unique_ptr<BrinkmanSchur> schur_;
   std::unique_ptr<class SchurUpperJacobi> shell_;

@@ -7,10 +7,9 @@ constexpr PetscInt kPressure = 3; // unknowns are interleaved [u v w p] per cell
 }
 
 SchurUpperJacobi::SchurUpperJacobi(Mat A, BrinkmanSchur &schur) : A_(A), schur_(schur) {
-  MatCreateVecs(A_, &invDiag_, &z_);
-  VecDuplicate(z_, &t_);
+  MatCreateVecs(A_, &invDiag_, &t_);
   PetscInt n;
-  VecGetLocalSize(z_, &n);
+  VecGetLocalSize(t_, &n);
   MPI_Comm comm;
   PetscObjectGetComm((PetscObject)A_, &comm);
   VecCreateMPI(comm, n / 4, PETSC_DETERMINE, &rp_);
@@ -19,7 +18,6 @@ SchurUpperJacobi::SchurUpperJacobi(Mat A, BrinkmanSchur &schur) : A_(A), schur_(
 
 SchurUpperJacobi::~SchurUpperJacobi() {
   VecDestroy(&invDiag_);
-  VecDestroy(&z_);
   VecDestroy(&t_);
   VecDestroy(&rp_);
   VecDestroy(&yp_);
@@ -76,11 +74,12 @@ PetscErrorCode SchurUpperJacobi::apply(PC pc, Vec r, Vec y) {
   auto *self = static_cast<SchurUpperJacobi *>(ctx);
   PetscCall(copyPressure(r, self->rp_, Direction::ToPressure));
   PetscCall(self->schur_.applyInverse(self->rp_, self->yp_));
-  PetscCall(VecSet(self->z_, 0.0));
-  PetscCall(copyPressure(self->yp_, self->z_, Direction::ToFull));
-  PetscCall(MatMult(self->A_, self->z_, self->t_)); // velocity rows: B^T y_p
-  PetscCall(VecWAXPY(self->z_, -1.0, self->t_, r));
-  PetscCall(VecPointwiseMult(y, self->invDiag_, self->z_));
+  // y = [0; y_p] is the MatMult input (no extra vector): the velocity rows of A y are B^T y_p.
+  PetscCall(VecSet(y, 0.0));
+  PetscCall(copyPressure(self->yp_, y, Direction::ToFull));
+  PetscCall(MatMult(self->A_, y, self->t_));
+  PetscCall(VecAYPX(self->t_, -1.0, r));                   // r - A y
+  PetscCall(VecPointwiseMult(y, self->invDiag_, self->t_)); // y_u = D^-1 (r_u - B^T y_p), y_p = 0
   PetscCall(copyPressure(self->yp_, y, Direction::ToFull));
   PetscFunctionReturn(0);
 }

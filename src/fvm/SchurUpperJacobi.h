@@ -26,7 +26,7 @@ private:
   static PetscErrorCode apply(PC pc, Vec r, Vec y);
   Mat A_;
   BrinkmanSchur &schur_;
-  Vec invDiag_ = nullptr, z_ = nullptr, t_ = nullptr; // full saddle-point layout
+  Vec invDiag_ = nullptr, t_ = nullptr; // full saddle-point layout
   Vec rp_ = nullptr, yp_ = nullptr;                   // pressure unknowns (one per cell)
 };
 
