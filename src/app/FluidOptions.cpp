@@ -116,7 +116,9 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
 
 std::string velocityBlockLine(const fvm::FlowSolver &solver) {
   char buf[200];
-  if (solver.velocityOffDiagonal() < 0)
+  if (solver.velocityPreconditioner() == "none")
+    std::snprintf(buf, sizeof buf, "  no velocity block: -flow_pc_type acts on the whole saddle point\n");
+  else if (solver.velocityOffDiagonal() < 0)
     std::snprintf(buf, sizeof buf, "  velocity block: %s (-velocity_pc_type)\n", solver.velocityPreconditioner().c_str());
   else
     std::snprintf(buf, sizeof buf, "  velocity block: %s (largest off-diagonal/diagonal ratio %.3g; Jacobi below "

@@ -82,14 +82,26 @@ void FlowSolver::configureKsp() {
     return std::string(t) != "preonly";
   };
   const bool variable = innerKrylov("-velocity_ksp_type") || innerKrylov("-pressure_ksp_type");
+  // Defaults only for the methods that read them: a user's -flow_ksp_type bcgs or
+  // -flow_pc_type lu must not leave them behind as unused options.
+  auto chosen = [](const char *name, const char *fallback) {
+    char t[64];
+    std::snprintf(t, sizeof t, "%s", fallback);
+    PetscOptionsGetString(nullptr, nullptr, name, t, sizeof t, nullptr);
+    return std::string(t);
+  };
   setOptionDefault("-flow_ksp_type", variable ? "fgmres" : "gmres");
-  setOptionDefault("-flow_ksp_pc_side", "right");
-  setOptionDefault("-flow_ksp_gmres_restart", "200");
+  const std::string kspType = chosen("-flow_ksp_type", "gmres");
+  if (kspType != "preonly") setOptionDefault("-flow_ksp_pc_side", "right");
+  if (kspType == "gmres" || kspType == "fgmres") setOptionDefault("-flow_ksp_gmres_restart", "200");
   setOptionDefault("-flow_pc_type", "fieldsplit");
-  setOptionDefault("-flow_pc_fieldsplit_type", "schur");
-  setOptionDefault("-flow_pc_fieldsplit_schur_fact_type", "upper");
-  setOptionDefault("-flow_pc_fieldsplit_schur_precondition", "selfp");
-  setOptionDefault("-velocity_ksp_type", "preonly"); // its PC is chosen at the first set-up
+  outerPc_ = chosen("-flow_pc_type", "fieldsplit");
+  if (outerPc_ == "fieldsplit") {
+    setOptionDefault("-flow_pc_fieldsplit_type", "schur");
+    setOptionDefault("-flow_pc_fieldsplit_schur_fact_type", "upper");
+    setOptionDefault("-flow_pc_fieldsplit_schur_precondition", "selfp");
+    setOptionDefault("-velocity_ksp_type", "preonly"); // its PC is chosen at the first set-up
+  }
   if (!schur_) { // with the Brinkman Schur PC, -pressure_ steers its inner solve (defaults set there)
     setOptionDefault("-pressure_ksp_type", "preonly");
     setOptionDefault("-pressure_pc_type", "hypre");
@@ -112,7 +124,10 @@ void FlowSolver::configureKsp() {
   // Relative tolerances measure the reduction of the current residual, so a
   // Picard step that starts close to the answer does not over-solve.
   KSPConvergedDefaultSetUIRNorm(ksp_);
-  KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE); // Picard and time steps start from the last state
+  // Picard and time steps start from the last state (a direct solve, preonly, needs none)
+  PetscBool preonly;
+  PetscObjectTypeCompare((PetscObject)ksp_, KSPPREONLY, &preonly);
+  if (!preonly) KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE);
 }
 
 double FlowSolver::convectiveRate(Vec state) const {
@@ -164,6 +179,11 @@ double FlowSolver::velocityOffDiagonalRatio() const {
 // Chosen per solver, not written to the options database, so a second solver in the
 // same process measures its own matrix.
 void FlowSolver::chooseVelocityPreconditioner() {
+  if (outerPc_ != "fieldsplit") { // -flow_pc_type acts on the whole saddle point
+    velocityPc_ = "none";
+    velocityRatio_ = -1;
+    return;
+  }
   char type[64] = "";
   PetscBool given = PETSC_FALSE;
   PetscOptionsGetString(nullptr, nullptr, "-velocity_pc_type", type, sizeof type, &given);
@@ -216,7 +236,7 @@ void FlowSolver::setupKsp(double dt) {
   if (reuse) return;
   itsAtRebuild_ = -1;
   ++rebuilds_;
-  if (schur_) {
+  if (schur_ && outerPc_ == "fieldsplit") {
     PetscLogEventBegin(events().schur, 0, 0, 0, 0);
     const bool conv = asm_.fluid().convection && asm_.fluid().density > 0;
     // The Oseen term of the state the operator was linearised about (the plug flow

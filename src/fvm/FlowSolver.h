@@ -86,8 +86,9 @@ public:
   const StaggeredAssembler &assembler() const { return asm_; }
   KSP ksp() const { return ksp_; }
   int preconditionerBuilds() const { return rebuilds_; }
-  // The velocity block's PC type chosen at set-up, and the off-diagonal ratio measured
-  // for the choice (-1 if -velocity_pc_type was given).
+  // The velocity block's PC type chosen at set-up ("none" when -flow_pc_type is not
+  // the field split), and the off-diagonal ratio measured for the choice (-1 if
+  // -velocity_pc_type was given or there is no velocity block).
   const std::string &velocityPreconditioner() const { return velocityPc_; }
   double velocityOffDiagonal() const { return velocityRatio_; }
   // True when the block preconditioner is applied directly (SchurUpperJacobi).
@@ -122,6 +123,7 @@ private:
   std::unique_ptr<class SchurUpperJacobi> shell_;
   bool kspReady_ = false;
   int lastIts_ = -1, itsAtRebuild_ = -1, rebuilds_ = 0;
+  std::string outerPc_; // -flow_pc_type (fieldsplit by default)
   std::string velocityPc_;
   double velocityRatio_ = -1;
   PetscObjectState setupMatrix_ = -1; // A's state at the last preconditioner set-up

@@ -52,5 +52,21 @@ for extra in ([], ["-pressure_pc_type", "mg", "-pressure_pc_mg_levels", "3", "-p
         xmf = open(os.path.join(out, "fields.xmf")).read()
         check(os.path.getsize(os.path.join(out, "fields.h5")) > 0 and "3DCoRectMesh" in xmf and 'Name="velocity"' in xmf,
               f"porous_slab ({tag}) wrote fields.h5 + fields.xmf")
+# Other outer solvers, as a user picks them: a direct solve of the whole saddle point
+# (MUMPS; ICNTL(14) raised for its pivoting) is a second computation of the same discrete
+# solution, and BiCGStab another Krylov method. Both must run (no default left behind as
+# an unused option) and give the default solver's pressure drop to 1e-8.
+small = ["-da_grid_x", "40", "-da_grid_y", "8", "-da_grid_z", "8"]
+ref, _ = run("porous_slab.opts", *small)
+for extra in (["-flow_pc_type", "lu", "-flow_pc_factor_mat_solver_type", "mumps", "-flow_mat_mumps_icntl_14", "200"],
+              ["-flow_ksp_type", "bcgs"]):
+    s, out = run("porous_slab.opts", *small, *extra)
+    tag = " ".join(extra)
+    check(s is not None and s["converged"], f"porous_slab ({tag}) converged")
+    if s and ref:
+        rel = abs(s["pressure_drop_Pa"] / ref["pressure_drop_Pa"] - 1)
+        check(rel < 1e-8, f"porous_slab ({tag}) dp {s['pressure_drop_Pa']:.12g} vs default solver {ref['pressure_drop_Pa']:.12g} ({rel:.1e} < 1e-8)")
+    if s and "lu" in extra:
+        check(s["velocity_preconditioner"] == "none", f"porous_slab ({tag}) reports no velocity block ({s['velocity_preconditioner']})")
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
