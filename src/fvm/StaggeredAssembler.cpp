@@ -265,30 +265,42 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
   VecGetLocalSize(b, &nloc);
   const PetscInt *globalOf; // local (ghosted) index -> global index
   ISLocalToGlobalMappingGetIndices(l2g, &globalOf);
+  MPI_Comm comm = grid_.decomposition().comm();
+  PetscMPIInt size;
+  MPI_Comm_size(comm, &size);
   patternStart_.assign(nloc + 1, 0);
   fixedRhs_.assign(nloc, 0.0);
-  std::vector<PetscInt> cols;
-  std::vector<PetscScalar> values; // all parts, for the matrix
+  fixedVals_.clear();
   for (int p = 0; p < 2; ++p) {
     slot_[p].clear();
     slotStart_[p].assign(nloc + 1, 0);
+    matI_[p].clear();
+    matJ_[p].clear();
+    matA_[p].clear();
   }
   // Reserve beyond the largest rows seen (velocity rows with convection: about 40
   // terms in 15 columns), so the arrays grow without copies; untouched pages cost nothing.
-  cols.reserve((size_t)nloc * 20);
-  values.reserve((size_t)nloc * 20);
-  fixedVals_.clear();
   fixedVals_.reserve((size_t)nloc * 20);
   slot_[0].reserve((size_t)nloc * 24);
   slot_[1].reserve((size_t)nloc * 24);
+  const bool split = size > 1;
+  for (int p = 0; p < (split ? 2 : 1); ++p) {
+    matJ_[p].reserve((size_t)nloc * 20);
+    matA_[p].reserve((size_t)nloc * 20);
+    if (split) matI_[p].assign(nloc + 1, 0);
+  }
+  // Rows go straight into the matrix's own arrays: one rank, CSR with patternStart_ as
+  // its row starts; several, the diagonal block (local columns) and the rest (global
+  // columns), as MatCreateMPIAIJWithSplitArrays takes them (no copy, no second pass).
   struct Recorder {
     const PetscInt *globalOf;
     PetscScalar *b;
     OwnedOffset offset;
     StaggeredAssembler &self;
-    std::vector<PetscInt> &cols;
-    std::vector<PetscScalar> &values;
+    bool split;
+    PetscInt cstart, cend; // owned columns
     std::vector<PetscInt> raw, g;
+    std::vector<PetscScalar> all; // the row's values, all parts, in column order
     std::vector<unsigned char> sl;
     PetscInt next = 0; // rows arrive in owned (global) order
     void row(PetscInt lrow, int comp, Row &r) {
@@ -300,66 +312,47 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       std::sort(g.begin(), g.end());
       g.erase(std::unique(g.begin(), g.end()), g.end());
       if (g.size() > 255) throw std::logic_error("StaggeredAssembler: more than 255 columns in a row");
-      const size_t p0 = cols.size();
-      cols.insert(cols.end(), g.begin(), g.end());
-      self.patternStart_[off + 1] = (PetscInt)cols.size();
-      self.fixedVals_.resize(cols.size(), 0.0);
+      const PetscInt p0 = self.patternStart_[off], np = (PetscInt)g.size();
+      self.patternStart_[off + 1] = p0 + np;
+      self.fixedVals_.resize(p0 + np, 0.0);
+      PetscScalar *fixed = self.fixedVals_.data() + p0;
       // Terms sharing a global column add up (e.g. both periodic neighbours when a
       // direction has two cells); Fixed terms first, as every later assembly sums them.
       sl.resize(raw.size());
       for (size_t e = 0; e < raw.size(); ++e) {
         sl[e] = (unsigned char)(std::lower_bound(g.begin(), g.end(), raw[e]) - g.begin());
         self.slot_[r.parts[e]].push_back(sl[e]);
-        if (r.parts[e] == kFixedPart) self.fixedVals_[p0 + sl[e]] += r.vals[e];
+        if (r.parts[e] == kFixedPart) fixed[sl[e]] += r.vals[e];
       }
-      values.insert(values.end(), self.fixedVals_.begin() + p0, self.fixedVals_.end());
+      all.assign(fixed, fixed + np);
       for (size_t e = 0; e < raw.size(); ++e)
-        if (r.parts[e] == kVariablePart) values[p0 + sl[e]] += r.vals[e];
+        if (r.parts[e] == kVariablePart) all[sl[e]] += r.vals[e];
       for (int p = 0; p < 2; ++p) self.slotStart_[p][off + 1] = (PetscInt)self.slot_[p].size();
       self.fixedRhs_[off] = r.rhs[kFixedPart];
       b[off] = r.rhs[kFixedPart] + r.rhs[kVariablePart];
+      if (!split) {
+        self.matJ_[0].insert(self.matJ_[0].end(), g.begin(), g.end());
+        self.matA_[0].insert(self.matA_[0].end(), all.begin(), all.end());
+        return;
+      }
+      for (PetscInt t = 0; t < np; ++t) {
+        const bool diag = g[t] >= cstart && g[t] < cend;
+        self.matJ_[!diag].push_back(diag ? g[t] - cstart : g[t]);
+        self.matA_[!diag].push_back(all[t]);
+      }
+      for (int p = 0; p < 2; ++p) self.matI_[p][off + 1] = (PetscInt)self.matJ_[p].size();
     }
-  } rec{globalOf, nullptr, OwnedOffset(grid_.dm()), *this, cols, values, {}, {}, {}};
+  } rec{globalOf, nullptr, OwnedOffset(grid_.dm()), *this, split, rowStart_, rowStart_ + nloc, {}, {}, {}, {}};
   VecGetArray(b, &rec.b);
   emit(rec, s, kEmitAll);
   VecRestoreArray(b, &rec.b);
   ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf);
-  // The matrix is built on these arrays, not a copy of them (one rank: bench C's 100 MB
-  // copy and its first-touch page faults, about 0.35 s, avoided); with several ranks
-  // split into the diagonal block (local columns) and the rest (global columns).
-  MPI_Comm comm = grid_.decomposition().comm();
-  PetscMPIInt size;
-  MPI_Comm_size(comm, &size);
-  for (int p = 0; p < 2; ++p) {
-    matI_[p].clear();
-    matJ_[p].clear();
-    matA_[p].clear();
-  }
-  if (size == 1) { // the row starts are patternStart_ itself
-    matJ_[0] = std::move(cols);
-    matA_[0] = std::move(values);
+  if (!split)
     MatCreateSeqAIJWithArrays(comm, nloc, nloc, patternStart_.data(), matJ_[0].data(), matA_[0].data(), &A);
-  } else {
-    for (int p = 0; p < 2; ++p) {
-      matI_[p].assign(nloc + 1, 0);
-      matJ_[p].reserve(cols.size() * (p ? 1 : 4) / 4);
-      matA_[p].reserve(cols.size() * (p ? 1 : 4) / 4);
-    }
-    const PetscInt cstart = rowStart_, cend = rowStart_ + nloc;
-    for (PetscInt r = 0; r < nloc; ++r) {
-      for (PetscInt e = patternStart_[r]; e < patternStart_[r + 1]; ++e) {
-        const bool diag = cols[e] >= cstart && cols[e] < cend;
-        matJ_[!diag].push_back(diag ? cols[e] - cstart : cols[e]);
-        matA_[!diag].push_back(values[e]);
-      }
-      for (int p = 0; p < 2; ++p) matI_[p][r + 1] = (PetscInt)matJ_[p].size();
-    }
-    std::vector<PetscInt>().swap(cols);
-    std::vector<PetscScalar>().swap(values);
+  else
     MatCreateMPIAIJWithSplitArrays(comm, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE, matI_[0].data(),
                                    matJ_[0].data(), matA_[0].data(), matI_[1].data(), matJ_[1].data(),
                                    matA_[1].data(), &A);
-  }
   MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);
 }
 
