@@ -12,6 +12,7 @@
 // volume. Wall-normal faces at y=Ly / z=Lz hold a decoupled dummy (value 0).
 // Rows are written so that the Stokes part is symmetric: [A B^T; B 0].
 #include "fvm/FlowProblem.h"
+#include "fvm/LargePageAllocator.h"
 #include "mesh/Grid.h"
 #include <petscmat.h>
 #include <vector>
@@ -55,15 +56,16 @@ private:
   // in sorted global column order; its emitted Fixed (p = 0) and Variable (p = 1) terms
   // land at slot_[p][slotStart_[p][r] .. slotStart_[p][r+1]) (indices into that row).
   // fixedVals_/fixedRhs_: the Fixed part at the last refresh.
-  std::vector<PetscInt> patternStart_;
-  std::vector<unsigned char> slot_[2];
-  std::vector<PetscInt> slotStart_[2];
-  std::vector<PetscScalar> fixedVals_, fixedRhs_;
+  template <class T> using BigArray = std::vector<T, LargePageAllocator<T>>;
+  BigArray<PetscInt> patternStart_;
+  BigArray<unsigned char> slot_[2];
+  BigArray<PetscInt> slotStart_[2];
+  BigArray<PetscScalar> fixedVals_, fixedRhs_;
   // The matrix's own storage (MatCreate*AIJWithArrays; freed after it, with the
   // assembler): CSR of the diagonal block [0] (one rank: all of it, with patternStart_
   // as its row starts) and the rest [1].
-  std::vector<PetscInt> matI_[2], matJ_[2];
-  std::vector<PetscScalar> matA_[2];
+  BigArray<PetscInt> matI_[2], matJ_[2];
+  BigArray<PetscScalar> matA_[2];
   PetscInt rowStart_ = 0;
   IS isU_ = nullptr, isP_ = nullptr;
 };
