@@ -4,6 +4,7 @@
 // effects, refuses any option it did not read, runs, writes DIR/summary.json.
 #include "app/AccuracyPreset.h"
 #include "app/Scene.h"
+#include "fvm/LargePages.h"
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -43,6 +44,7 @@ int main(int argc, char **argv) {
     }
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, nullptr, help);
   if (ierr) return ierr;
+  fvm::useLargePagesForPetsc(); // vectors and Krylov bases on huge pages (fvm/LargePages.h)
   int rc = 0;
   {
     MPI_Comm comm = PETSC_COMM_WORLD;

@@ -12,7 +12,7 @@
 // volume. Wall-normal faces at y=Ly / z=Lz hold a decoupled dummy (value 0).
 // Rows are written so that the Stokes part is symmetric: [A B^T; B 0].
 #include "fvm/FlowProblem.h"
-#include "fvm/LargePageAllocator.h"
+#include "fvm/LargePages.h"
 #include "mesh/Grid.h"
 #include <petscmat.h>
 #include <vector>

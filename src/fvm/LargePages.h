@@ -1,0 +1,52 @@
+#pragma once
+// Big blocks (2 MiB or more) 2 MiB aligned and marked MADV_HUGEPAGE, so the kernel
+// backs them with transparent huge pages where it can (THP "madvise" or "always"):
+// first touch then costs one fault per 2 MiB instead of one per 4 KiB. On the
+// benchmark VM a 4 KiB fault costs about 12 us (3 ms per MB touched), and bench C
+// touches about 400 MB. Elsewhere it is harmless: with THP off the advice is ignored.
+// Two users: LargePageAllocator for the assembler's arrays (matrix values and columns,
+// the stored Fixed part, term slots), and PETSc's own allocations (vectors, Krylov
+// bases) through useLargePagesForPetsc().
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+#include <sys/mman.h>
+
+namespace fvm {
+
+constexpr std::size_t kHugePage = std::size_t(2) << 20;
+
+// A block of at least `bytes` (a multiple of 2 MiB), 2 MiB aligned, advised; null on failure.
+inline void *allocateHugeAligned(std::size_t bytes) {
+  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  void *p = nullptr;
+  if (posix_memalign(&p, kHugePage, rounded) != 0) return nullptr;
+  madvise(p, rounded, MADV_HUGEPAGE); // advice only: failure leaves ordinary pages
+  return p;
+}
+
+// Route PETSc's large PetscMalloc()s through allocateHugeAligned (freed by PETSc's own
+// free, which is free()). Call right after PetscInitialize; it does nothing when PETSc
+// traces memory (-malloc_debug, -malloc_view, ...), so those keep working.
+void useLargePagesForPetsc();
+
+template <class T> struct LargePageAllocator {
+  using value_type = T;
+  LargePageAllocator() = default;
+  template <class U> LargePageAllocator(const LargePageAllocator<U> &) {}
+  T *allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kHugePage) return static_cast<T *>(::operator new(bytes));
+    void *p = allocateHugeAligned(bytes);
+    if (!p) throw std::bad_alloc();
+    return static_cast<T *>(p);
+  }
+  void deallocate(T *p, std::size_t n) {
+    if (n * sizeof(T) < kHugePage) ::operator delete(p);
+    else std::free(p);
+  }
+  template <class U> bool operator==(const LargePageAllocator<U> &) const { return true; }
+  template <class U> bool operator!=(const LargePageAllocator<U> &) const { return false; }
+};
+
+} // namespace fvm
