@@ -62,6 +62,19 @@ expect_refused_in tension.opts "-dem_dt" -dem_dt 1e-3
 expect_refused_in tension.opts "-inlet_velocity" -inlet_velocity 0.01
 expect_refused_in cantilever.opts "-bond_radius_ratio" -bond_radius_ratio 1.5
 expect_refused_in cantilever.opts "needs effect 'motion'" -effects_off motion
+# a PETSc error inside the linear solve (here the user's -flow_ksp_error_if_not_converged
+# with too few iterations): PETSc's message, then one fibreperm error line naming it,
+# non-zero exit, no summary.json
+out="$work/kspfail"
+run -options_file "$src/input/permeability.opts" -output_dir "$out" -flow_ksp_error_if_not_converged \
+  -flow_linear_max_it 2 >"$work/stdout" 2>"$work/stderr"
+rc=$?
+if [ $rc -ne 0 ] && grep -q "the linear solve stopped with PETSc error" "$work/stderr" && grep -q "DIVERGED_ITS" "$work/stderr" \
+   && [ ! -e "$out/summary.json" ] && [ "$(grep -c 'fibreperm: error' "$work/stderr")" -eq 1 ]; then
+  pass=$((pass+1)); echo "PASS failed solve reported: $(grep 'fibreperm: error' "$work/stderr")"
+else
+  fail=$((fail+1)); echo "FAIL failed solve not reported (rc=$rc)"; grep -v 'PETSC ERROR: #' "$work/stderr" | head -5
+fi
 # missing options file
 out="$work/missing"
 mpirun --oversubscribe -n "$np" "$exe" -options_file "$work/nope.opts" -output_dir "$out" >"$work/stdout" 2>"$work/stderr"
