@@ -7,10 +7,7 @@ constexpr PetscInt kPressure = 3; // unknowns are interleaved [u v w p] per cell
 }
 
 SchurUpperJacobi::SchurUpperJacobi(Mat A, BrinkmanSchur &schur) : A_(A), schur_(schur) {
-  PetscBool seq;
-  PetscObjectTypeCompare((PetscObject)A_, MATSEQAIJ, &seq);
-  seq_ = seq;
-  MatCreateVecs(A_, &invDiag_, seq_ ? nullptr : &t_);
+  MatCreateVecs(A_, &invDiag_, nullptr);
   PetscInt n;
   VecGetLocalSize(invDiag_, &n);
   MPI_Comm comm;
@@ -21,9 +18,10 @@ SchurUpperJacobi::SchurUpperJacobi(Mat A, BrinkmanSchur &schur) : A_(A), schur_(
 
 SchurUpperJacobi::~SchurUpperJacobi() {
   VecDestroy(&invDiag_);
-  VecDestroy(&t_);
   VecDestroy(&rp_);
   VecDestroy(&yp_);
+  VecDestroy(&ghostP_);
+  VecScatterDestroy(&toGhost_);
 }
 
 void SchurUpperJacobi::attach(PC pc) {
@@ -67,56 +65,112 @@ PetscErrorCode SchurUpperJacobi::setUp(PC pc) {
   PetscCall(VecGetArray(self->invDiag_, &d));
   for (PetscInt i = 0; i < n; ++i) d[i] = i % 4 == kPressure ? 0.0 : 1.0 / d[i]; // continuity rows: zero diagonal
   PetscCall(VecRestoreArray(self->invDiag_, &d));
-  if (self->seq_) { // the pressure entries of each velocity row (the pattern is fixed)
+  PetscCall(self->findPressureEntries());
+  PetscFunctionReturn(0);
+}
+
+// The pressure entries of each velocity row, in the owned block (columns of this rank's
+// cells) and, on several ranks, in the off-rank block (ghost pressures, gathered from
+// y_p by toGhost_). The pattern is fixed, so this is redone only with the preconditioner.
+PetscErrorCode SchurUpperJacobi::findPressureEntries() {
+  PetscFunctionBeginUser;
+  PetscBool mpi;
+  PetscCall(PetscObjectTypeCompare((PetscObject)A_, MATMPIAIJ, &mpi));
+  Mat blocks[2] = {A_, nullptr};
+  const PetscInt *garray = nullptr;
+  if (mpi) PetscCall(MatMPIAIJGetSeqAIJ(A_, &blocks[0], &blocks[1], &garray));
+  std::vector<PetscInt> ghostGlobal; // global pressure index of each ghost, in Ao's column order
+  for (int b = 0; b < 2; ++b) {
+    Entries &E = entries_[b];
+    E.start.assign(1, 0);
+    E.entry.clear();
+    E.cell.clear();
+    if (!blocks[b]) continue;
     const PetscInt *ia, *ja;
     PetscInt nrows;
     PetscBool done;
-    PetscCall(MatGetRowIJ(self->A_, 0, PETSC_FALSE, PETSC_FALSE, &nrows, &ia, &ja, &done));
+    PetscCall(MatGetRowIJ(blocks[b], 0, PETSC_FALSE, PETSC_FALSE, &nrows, &ia, &ja, &done));
     PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_SUP, "SchurUpperJacobi: no row structure");
-    self->pStart_.assign(1, 0);
-    self->pEntry_.clear();
-    self->pCell_.clear();
+    std::vector<PetscInt> ghostOf; // Ao column -> ghost slot (-1: not a pressure column)
+    if (b == 1) {
+      PetscInt ncols;
+      PetscCall(MatGetLocalSize(blocks[1], nullptr, &ncols));
+      ghostOf.assign(ncols, -1);
+      for (PetscInt c = 0; c < ncols; ++c)
+        if (garray[c] % 4 == kPressure) {
+          ghostOf[c] = (PetscInt)ghostGlobal.size();
+          ghostGlobal.push_back(garray[c] / 4);
+        }
+    }
+    // Owned block: local columns, and a rank's range starts at a cell, so column % 4 is the component.
     for (PetscInt i = 0; i < nrows; ++i) {
       if (i % 4 != kPressure)
-        for (PetscInt e = ia[i]; e < ia[i + 1]; ++e)
-          if (ja[e] % 4 == kPressure) {
-            self->pEntry_.push_back(e);
-            self->pCell_.push_back(ja[e] / 4);
-          }
-      self->pStart_.push_back((PetscInt)self->pEntry_.size());
+        for (PetscInt e = ia[i]; e < ia[i + 1]; ++e) {
+          const PetscInt slot = b == 0 ? (ja[e] % 4 == kPressure ? ja[e] / 4 : -1) : ghostOf[ja[e]];
+          if (slot < 0) continue;
+          E.entry.push_back(e);
+          E.cell.push_back(slot);
+        }
+      E.start.push_back((PetscInt)E.entry.size());
     }
-    PetscCall(MatRestoreRowIJ(self->A_, 0, PETSC_FALSE, PETSC_FALSE, &nrows, &ia, &ja, &done));
+    PetscCall(MatRestoreRowIJ(blocks[b], 0, PETSC_FALSE, PETSC_FALSE, &nrows, &ia, &ja, &done));
+  }
+  PetscCall(VecDestroy(&ghostP_));
+  PetscCall(VecScatterDestroy(&toGhost_));
+  if (mpi) {
+    IS from;
+    PetscCall(ISCreateGeneral(PETSC_COMM_SELF, (PetscInt)ghostGlobal.size(), ghostGlobal.data(), PETSC_COPY_VALUES, &from));
+    PetscCall(VecCreateSeq(PETSC_COMM_SELF, (PetscInt)ghostGlobal.size(), &ghostP_));
+    PetscCall(VecScatterCreate(yp_, from, ghostP_, nullptr, &toGhost_));
+    PetscCall(ISDestroy(&from));
   }
   PetscFunctionReturn(0);
 }
 
 // y_u = D^-1 (r_u - B^T y_p) and y_p in one pass: B^T y_p from the pressure entries of
-// the velocity rows (the same products, in the same order, as A [0; y_p]).
-PetscErrorCode SchurUpperJacobi::applyVelocityFused(Vec r, Vec y) {
-  const PetscScalar *rv, *dv, *pv, *a;
+// the velocity rows, owned block first and then the off-rank one (the same products in
+// the same order as MatMult's A [0; y_p], so the result is the field split's).
+PetscErrorCode SchurUpperJacobi::applyVelocity(Vec r, Vec y) {
+  const PetscScalar *rv, *dv, *pv[2] = {nullptr, nullptr}, *a[2] = {nullptr, nullptr};
   PetscScalar *yv;
   PetscInt n;
+  Mat blocks[2] = {A_, nullptr};
   PetscFunctionBeginUser;
+  if (toGhost_) {
+    PetscCall(VecScatterBegin(toGhost_, yp_, ghostP_, INSERT_VALUES, SCATTER_FORWARD));
+    PetscCall(VecScatterEnd(toGhost_, yp_, ghostP_, INSERT_VALUES, SCATTER_FORWARD));
+    PetscCall(MatMPIAIJGetSeqAIJ(A_, &blocks[0], &blocks[1], nullptr));
+    PetscCall(VecGetArrayRead(ghostP_, &pv[1]));
+    PetscCall(MatSeqAIJGetArrayRead(blocks[1], &a[1]));
+  }
+  PetscCall(MatSeqAIJGetArrayRead(blocks[0], &a[0]));
   PetscCall(VecGetLocalSize(y, &n));
   PetscCall(VecGetArrayRead(r, &rv));
   PetscCall(VecGetArrayRead(invDiag_, &dv));
-  PetscCall(VecGetArrayRead(yp_, &pv));
-  PetscCall(MatSeqAIJGetArrayRead(A_, &a));
+  PetscCall(VecGetArrayRead(yp_, &pv[0]));
   PetscCall(VecGetArrayWrite(y, &yv));
+  const int nb = toGhost_ ? 2 : 1;
   for (PetscInt i = 0; i < n; ++i) {
     if (i % 4 == kPressure) {
-      yv[i] = pv[i / 4];
+      yv[i] = pv[0][i / 4];
       continue;
     }
     PetscScalar bt = 0.0;
-    for (PetscInt e = pStart_[i]; e < pStart_[i + 1]; ++e) bt += a[pEntry_[e]] * pv[pCell_[e]];
+    for (int b = 0; b < nb; ++b) {
+      const Entries &E = entries_[b];
+      for (PetscInt e = E.start[i]; e < E.start[i + 1]; ++e) bt += a[b][E.entry[e]] * pv[b][E.cell[e]];
+    }
     yv[i] = dv[i] * (rv[i] + -1.0 * bt);
   }
   PetscCall(VecRestoreArrayWrite(y, &yv));
-  PetscCall(MatSeqAIJRestoreArrayRead(A_, &a));
-  PetscCall(VecRestoreArrayRead(yp_, &pv));
+  PetscCall(VecRestoreArrayRead(yp_, &pv[0]));
   PetscCall(VecRestoreArrayRead(invDiag_, &dv));
   PetscCall(VecRestoreArrayRead(r, &rv));
+  PetscCall(MatSeqAIJRestoreArrayRead(blocks[0], &a[0]));
+  if (toGhost_) {
+    PetscCall(MatSeqAIJRestoreArrayRead(blocks[1], &a[1]));
+    PetscCall(VecRestoreArrayRead(ghostP_, &pv[1]));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -127,17 +181,7 @@ PetscErrorCode SchurUpperJacobi::apply(PC pc, Vec r, Vec y) {
   auto *self = static_cast<SchurUpperJacobi *>(ctx);
   PetscCall(copyPressure(r, self->rp_, Direction::ToPressure));
   PetscCall(self->schur_.applyInverse(self->rp_, self->yp_));
-  if (self->seq_) {
-    PetscCall(self->applyVelocityFused(r, y));
-    PetscFunctionReturn(0);
-  }
-  // y = [0; y_p] is the MatMult input (no extra vector): the velocity rows of A y are B^T y_p.
-  PetscCall(VecSet(y, 0.0));
-  PetscCall(copyPressure(self->yp_, y, Direction::ToFull));
-  PetscCall(MatMult(self->A_, y, self->t_));
-  PetscCall(VecAYPX(self->t_, -1.0, r));                   // r - A y
-  PetscCall(VecPointwiseMult(y, self->invDiag_, self->t_)); // y_u = D^-1 (r_u - B^T y_p), y_p = 0
-  PetscCall(copyPressure(self->yp_, y, Direction::ToFull));
+  PetscCall(self->applyVelocity(r, y));
   PetscFunctionReturn(0);
 }
 

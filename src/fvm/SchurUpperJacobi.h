@@ -6,9 +6,10 @@
 // It is the operator PCFIELDSPLIT applies (Schur, upper factorisation, velocity block
 // preonly + Jacobi) without extracting the sub-matrices (bench C: 0.2 s of
 // MatCreateSubMatrices and about 110 MB of copies per preconditioner set-up). B^T y_p
-// is the velocity part of the full matrix times [0; y_p]: on one rank read straight
-// from the pressure entries of the velocity rows, fused with the Jacobi step (one pass
-// instead of a MatMult and four vector sweeps); on several, a MatMult.
+// is the velocity part of the full matrix times [0; y_p], read straight from the
+// pressure entries of the velocity rows (on several ranks with the ghost pressures
+// gathered first) and fused with the Jacobi step: one pass instead of a MatMult and
+// four vector sweeps.
 #include "fvm/BrinkmanSchur.h"
 #include <petscksp.h>
 #include <vector>
@@ -27,15 +28,20 @@ public:
 private:
   static PetscErrorCode setUp(PC pc);
   static PetscErrorCode apply(PC pc, Vec r, Vec y);
-  PetscErrorCode applyVelocityFused(Vec r, Vec y); // one rank: y_u from r, y_p, A's pressure entries
-  // One rank: for velocity row i, its pressure entries are pEntry_[pStart_[i] .. pStart_[i+1])
-  // (offsets into A's value array), in column order.
-  bool seq_ = false;
-  std::vector<PetscInt> pStart_, pEntry_, pCell_;
+  PetscErrorCode findPressureEntries();
+  PetscErrorCode applyVelocity(Vec r, Vec y); // y_u from r, y_p and A's pressure entries; y_p
+  // Per block of A (0: owned columns, 1: off-rank columns), the pressure entries of local
+  // row i: entry[start[i] .. start[i+1]) are offsets into the block's value array and
+  // cell[] the pressure each multiplies (owned: local cell; off-rank: slot in ghostP_).
+  struct Entries {
+    std::vector<PetscInt> start, entry, cell;
+  } entries_[2];
   Mat A_;
   BrinkmanSchur &schur_;
-  Vec invDiag_ = nullptr, t_ = nullptr; // full saddle-point layout
-  Vec rp_ = nullptr, yp_ = nullptr;                   // pressure unknowns (one per cell)
+  Vec invDiag_ = nullptr;           // full saddle-point layout
+  Vec rp_ = nullptr, yp_ = nullptr; // pressure unknowns (one per cell)
+  Vec ghostP_ = nullptr;            // off-rank pressures the owned velocity rows read
+  VecScatter toGhost_ = nullptr;
 };
 
 } // namespace fvm
