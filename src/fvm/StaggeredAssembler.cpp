@@ -206,6 +206,26 @@ struct OwnedOffset {
     return (((k - os[2]) * om[1] + (j - os[1])) * om[0] + (i - os[0])) * 4 + comp;
   }
 };
+
+
+// One row's values from its terms, the same way at the first assembly and every later
+// one: with refresh, the Fixed terms are summed afresh into `fixed` (the row's stored
+// Fixed values, np of them); out = fixed + the Variable terms. slot[p] lists the
+// column slot of each part-p term in emission order; count[p] how many there must be.
+void sumRow(const Row &r, const unsigned char *const slot[2], const PetscInt count[2], bool refresh,
+            PetscScalar *fixed, PetscInt np, PetscScalar *out) {
+  PetscInt seen[2] = {0, 0};
+  if (refresh) {
+    std::fill(fixed, fixed + np, 0.0);
+    for (size_t e = 0; e < r.vals.size(); ++e)
+      if (r.parts[e] == kFixedPart) fixed[slot[0][seen[0]++]] += r.vals[e];
+  }
+  std::copy(fixed, fixed + np, out);
+  for (size_t e = 0; e < r.vals.size(); ++e)
+    if (r.parts[e] == kVariablePart) out[slot[1][seen[1]++]] += r.vals[e];
+  if ((refresh && seen[0] != count[0]) || seen[1] != count[1])
+    throw std::logic_error("StaggeredAssembler: a row emitted other terms than its pattern");
+}
 } // namespace
 
 // First call: one emission gives each row's sorted global columns, every term's slot
@@ -232,22 +252,12 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
                                       self.slot_[1].data() + self.slotStart_[1][off]};
       const PetscInt count[2] = {self.slotStart_[0][off + 1] - self.slotStart_[0][off],
                                  self.slotStart_[1][off + 1] - self.slotStart_[1][off]};
-      PetscInt seen[2] = {0, 0};
-      if (refresh) {
-        std::fill(fixed, fixed + np, 0.0);
-        for (size_t e = 0; e < r.vals.size(); ++e)
-          if (r.parts[e] == kFixedPart) fixed[slot[0][seen[0]++]] += r.vals[e];
-        if (seen[0] != count[0]) throw std::logic_error("StaggeredAssembler: a row emitted other terms than its pattern");
-        self.fixedRhs_[off] = r.rhs[kFixedPart];
-      } else if (!r.variable) {
-        return; // nothing variable in this row: A and b still hold it
-      }
+      if (refresh) self.fixedRhs_[off] = r.rhs[kFixedPart];
+      else if (!r.variable) return; // nothing variable in this row: A and b still hold it
       b[off] = self.fixedRhs_[off] + r.rhs[kVariablePart];
       if (!refresh && count[1] == 0) return; // only the right-hand side varies (the old time level)
-      vals.assign(fixed, fixed + np);
-      for (size_t e = 0; e < r.vals.size(); ++e)
-        if (r.parts[e] == kVariablePart) vals[slot[1][seen[1]++]] += r.vals[e];
-      if (seen[1] != count[1]) throw std::logic_error("StaggeredAssembler: a row emitted other terms than its pattern");
+      vals.resize(np);
+      sumRow(r, slot, count, refresh, fixed, np, vals.data());
       MatSetValuesRow(A, self.rowStart_ + off, vals.data());
     }
   } w{A, nullptr, OwnedOffset(grid_.dm()), *this, refreshFixed, {}};
@@ -301,7 +311,6 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
     PetscInt cstart, cend; // owned columns
     std::vector<PetscInt> raw, g;
     std::vector<PetscScalar> all; // the row's values, all parts, in column order
-    std::vector<unsigned char> sl;
     PetscInt next = 0; // rows arrive in owned (global) order
     void row(PetscInt lrow, int comp, Row &r) {
       const PetscInt off = offset(lrow, comp);
@@ -315,19 +324,19 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       const PetscInt p0 = self.patternStart_[off], np = (PetscInt)g.size();
       self.patternStart_[off + 1] = p0 + np;
       self.fixedVals_.resize(p0 + np, 0.0);
-      PetscScalar *fixed = self.fixedVals_.data() + p0;
-      // Terms sharing a global column add up (e.g. both periodic neighbours when a
-      // direction has two cells); Fixed terms first, as every later assembly sums them.
-      sl.resize(raw.size());
-      for (size_t e = 0; e < raw.size(); ++e) {
-        sl[e] = (unsigned char)(std::lower_bound(g.begin(), g.end(), raw[e]) - g.begin());
-        self.slot_[r.parts[e]].push_back(sl[e]);
-        if (r.parts[e] == kFixedPart) fixed[sl[e]] += r.vals[e];
-      }
-      all.assign(fixed, fixed + np);
+      // Each term's slot in the row, per part; terms sharing a global column add up
+      // (e.g. both periodic neighbours when a direction has two cells).
       for (size_t e = 0; e < raw.size(); ++e)
-        if (r.parts[e] == kVariablePart) all[sl[e]] += r.vals[e];
-      for (int p = 0; p < 2; ++p) self.slotStart_[p][off + 1] = (PetscInt)self.slot_[p].size();
+        self.slot_[r.parts[e]].push_back((unsigned char)(std::lower_bound(g.begin(), g.end(), raw[e]) - g.begin()));
+      PetscInt count[2];
+      const unsigned char *slot[2];
+      for (int p = 0; p < 2; ++p) {
+        self.slotStart_[p][off + 1] = (PetscInt)self.slot_[p].size();
+        count[p] = self.slotStart_[p][off + 1] - self.slotStart_[p][off];
+        slot[p] = self.slot_[p].data() + self.slotStart_[p][off];
+      }
+      all.resize(np);
+      sumRow(r, slot, count, true, self.fixedVals_.data() + p0, np, all.data());
       self.fixedRhs_[off] = r.rhs[kFixedPart];
       b[off] = r.rhs[kFixedPart] + r.rhs[kVariablePart];
       if (!split) {
@@ -342,7 +351,7 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       }
       for (int p = 0; p < 2; ++p) self.matI_[p][off + 1] = (PetscInt)self.matJ_[p].size();
     }
-  } rec{globalOf, nullptr, OwnedOffset(grid_.dm()), *this, split, rowStart_, rowStart_ + nloc, {}, {}, {}, {}};
+  } rec{globalOf, nullptr, OwnedOffset(grid_.dm()), *this, split, rowStart_, rowStart_ + nloc, {}, {}, {}};
   VecGetArray(b, &rec.b);
   emit(rec, s, kEmitAll);
   VecRestoreArray(b, &rec.b);
