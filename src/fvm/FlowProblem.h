@@ -1,6 +1,6 @@
 #pragma once
-#include <algorithm>
 // What the fluid solver is asked to solve: material properties and boundary data.
+#include <algorithm>
 #include <functional>
 
 namespace fvm {

@@ -23,7 +23,13 @@ const Events &events() {
   static Events e; // registered once, after PetscInitialize
   return e;
 }
-// Set an option default unless the user already gave it (users always win).
+// The value of a string option, or fallback if it is not set.
+std::string optionString(const char *name, const char *fallback) {
+  char v[64];
+  std::snprintf(v, sizeof v, "%s", fallback);
+  PetscOptionsGetString(nullptr, nullptr, name, v, sizeof v, nullptr);
+  return v;
+}
 } // namespace
 
 void setOptionDefault(const char *name, const char *value) {
@@ -76,26 +82,16 @@ void FlowSolver::configureKsp() {
   // application) the preconditioner is a fixed linear operator, so right-preconditioned
   // GMRES suffices and stores half of FGMRES's vectors (bench C: 0.3-0.4 s of first-touch
   // page faults and orthogonalisation). An inner Krylov method makes it vary: FGMRES.
-  auto innerKrylov = [](const char *name) {
-    char t[64] = "preonly";
-    PetscOptionsGetString(nullptr, nullptr, name, t, sizeof t, nullptr);
-    return std::string(t) != "preonly";
-  };
-  const bool variable = innerKrylov("-velocity_ksp_type") || innerKrylov("-pressure_ksp_type");
+  const bool variable = optionString("-velocity_ksp_type", "preonly") != "preonly" ||
+                        optionString("-pressure_ksp_type", "preonly") != "preonly";
   // Defaults only for the methods that read them: a user's -flow_ksp_type bcgs or
   // -flow_pc_type lu must not leave them behind as unused options.
-  auto chosen = [](const char *name, const char *fallback) {
-    char t[64];
-    std::snprintf(t, sizeof t, "%s", fallback);
-    PetscOptionsGetString(nullptr, nullptr, name, t, sizeof t, nullptr);
-    return std::string(t);
-  };
   setOptionDefault("-flow_ksp_type", variable ? "fgmres" : "gmres");
-  const std::string kspType = chosen("-flow_ksp_type", "gmres");
+  const std::string kspType = optionString("-flow_ksp_type", "gmres");
   if (kspType != "preonly") setOptionDefault("-flow_ksp_pc_side", "right");
   if (kspType == "gmres" || kspType == "fgmres") setOptionDefault("-flow_ksp_gmres_restart", "200");
   setOptionDefault("-flow_pc_type", "fieldsplit");
-  outerPc_ = chosen("-flow_pc_type", "fieldsplit");
+  outerPc_ = optionString("-flow_pc_type", "fieldsplit");
   if (outerPc_ == "fieldsplit") {
     setOptionDefault("-flow_pc_fieldsplit_type", "schur");
     setOptionDefault("-flow_pc_fieldsplit_schur_fact_type", "upper");
@@ -202,13 +198,9 @@ void FlowSolver::chooseVelocityPreconditioner() {
 // preonly + point Jacobi, and no other -velocity_ option for its sub-solver to read.
 bool FlowSolver::directSchurApplies() const {
   if (!set_.directSchur || !schur_ || velocityPc_ != "jacobi") return false;
-  auto option = [](const char *name, const char *want) {
-    char v[64] = "";
-    PetscOptionsGetString(nullptr, nullptr, name, v, sizeof v, nullptr);
-    return std::string(v) == want;
-  };
-  if (!option("-flow_pc_type", "fieldsplit") || !option("-flow_pc_fieldsplit_type", "schur") ||
-      !option("-flow_pc_fieldsplit_schur_fact_type", "upper") || !option("-velocity_ksp_type", "preonly"))
+  if (outerPc_ != "fieldsplit" || optionString("-flow_pc_fieldsplit_type", "") != "schur" ||
+      optionString("-flow_pc_fieldsplit_schur_fact_type", "") != "upper" ||
+      optionString("-velocity_ksp_type", "") != "preonly")
     return false;
   char *all = nullptr;
   PetscOptionsGetAll(nullptr, &all);
