@@ -52,35 +52,30 @@ int main(int argc, char **argv) {
     Mat A = nullptr;
     PetscInt rows;
     VecGetSize(b, &rows);
-    // Wall time of the slowest rank, and the fastest rank's own time (imbalance).
-    double fastest = 0;
+    // Wall time from a common start to the last rank's finish (an assembly ends in the
+    // collective MatAssemblyEnd, so a rank's own time would include its wait).
     auto timed = [&](bool refresh) {
       MPI_Barrier(PETSC_COMM_WORLD);
       const double t0 = MPI_Wtime();
       asmb.assemble(A, b, st, refresh);
-      const double own = MPI_Wtime() - t0;
-      MPI_Allreduce(&own, &fastest, 1, MPI_DOUBLE, MPI_MIN, PETSC_COMM_WORLD);
       MPI_Barrier(PETSC_COMM_WORLD);
       return MPI_Wtime() - t0;
     };
-    const double first = timed(true), firstFastest = fastest;
-    std::vector<double> picard, full, picardFastest, fullFastest;
+    const double first = timed(true);
+    std::vector<double> picard, full;
     for (PetscInt r = 0; r < repeat; ++r) {
       picard.push_back(timed(false));
-      picardFastest.push_back(fastest);
       full.push_back(timed(true));
-      fullFastest.push_back(fastest);
     }
     PetscPrintf(PETSC_COMM_WORLD, "grid %d x %d x %d, %d rows\n", (int)cells[0], (int)cells[1], (int)cells[2], (int)rows);
-    auto line = [&](const char *what, double best, double med, double fast) {
-      PetscPrintf(PETSC_COMM_WORLD, "%-34s best %8.4f s  median %8.4f s  %6.2f Mrows/s (best)  fastest rank %8.4f s\n",
-                  what, best, med, rows / best / 1e6, fast);
+    auto line = [&](const char *what, double best, double med) {
+      PetscPrintf(PETSC_COMM_WORLD, "%-34s best %8.4f s  median %8.4f s  %6.2f Mrows/s (best)\n", what, best, med,
+                  rows / best / 1e6);
     };
-    auto best = [](const std::vector<double> &v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); };
-    line("first assembly (creates matrix)", first, first, firstFastest);
+    line("first assembly (creates matrix)", first, first);
     if (repeat > 0) {
-      line("Picard re-assembly (Variable part)", best(picard), median(picard), median(picardFastest));
-      line("full re-assembly (medium changed)", best(full), median(full), median(fullFastest));
+      line("Picard re-assembly (Variable part)", *std::min_element(picard.begin(), picard.end()), median(picard));
+      line("full re-assembly (medium changed)", *std::min_element(full.begin(), full.end()), median(full));
     }
     MatDestroy(&A);
     VecDestroy(&medLocal);
