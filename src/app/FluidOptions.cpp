@@ -86,7 +86,7 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
       opt.text("-flow_schur", "brinkman", "Schur complement preconditioner", {"brinkman", "selfp"});
   solver.brinkmanSchur = schur == "brinkman";
   solver.schurConvectionWeight = opt.real("-flow_schur_convection_weight", 1.0, "",
-                                          "weight of rho n |u|/h in the Brinkman Schur preconditioner", 0.0);
+                                          "weight of the Oseen reaction rho n |u| pi/sqrt(L h) (per direction) in the Brinkman Schur preconditioner", 0.0);
   solver.jacobiDominance =
       opt.real("-flow_velocity_jacobi_ratio", 0.5, "",
                "velocity block: point Jacobi instead of AMG when every velocity row's off-diagonal sum is below "

@@ -117,7 +117,7 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
     // same face exchange coefficient as the operator (series resistance beta/n^2)
     double b = n * n * 0.5 * (cellVal(i, j, k, kBeta) / (n1 * n1) + cellVal(i2, j2, k2, kBeta) / (n2 * n2));
     if (dt > 0) b += rho * n / dt;
-    b += convRate_ * rho * n; // Oseen: convection acts like a reaction rho |u|/h on the pressure scale
+    b += convRate_ * rho * n; // Oseen: convection acts like a reaction rho n |u| k (FlowSolver::oseenRate)
     return n * n / (b + eps);
   };
   MatZeroEntries(L_);

@@ -22,7 +22,7 @@ public:
   BrinkmanSchur &operator=(const BrinkmanSchur &) = delete;
   // Rebuild L and the Stokes diagonal from the medium (dt = 0: steady).
   void update(Vec mediumLocal, double dt);
-  // Convective rate |u|/h of the current iterate (1/s), 0 without convection.
+  // Oseen rate |u| k of the current iterate (1/s, FlowSolver::oseenRate), 0 without convection.
   void setConvectionRate(double r) { convRate_ = r; }
   // Turn a PC (the Schur block's) into this preconditioner.
   void attach(PC pc);

@@ -138,6 +138,16 @@ double FlowSolver::convectiveRate(Vec state) const {
 }
 double FlowSolver::convectiveRate() const { return convectiveRate(x_); }
 
+double FlowSolver::oseenRate(Vec state) const {
+  double rate = 0;
+  for (int c = 0; c < 3; ++c) {
+    PetscReal m;
+    VecStrideNorm(state, c, NORM_INFINITY, &m);
+    rate = std::max(rate, m * M_PI / std::sqrt(grid_.spec().length[c] * grid_.h(c)));
+  }
+  return rate;
+}
+
 double FlowSolver::cflStep(double dtMax) const {
   const double rate = convectiveRate();
   return rate > 0 ? std::min(dtMax, set_.cfl / rate) : dtMax;
@@ -234,7 +244,7 @@ void FlowSolver::setupKsp(double dt) {
     // The Oseen term of the state the operator was linearised about (the plug flow
     // when a steady solve starts from rest: x = 0 would drop it and leave the
     // preconditioner without convection, 234 -> 417 iterations on the 32^3 slab).
-    const double rate = linearisedRate_ >= 0 ? linearisedRate_ : convectiveRate(x_);
+    const double rate = linearisedRate_ >= 0 ? linearisedRate_ : oseenRate(x_);
     schur_->setConvectionRate(conv ? set_.schurConvectionWeight * rate : 0.0);
     schur_->update(medLocal_, dt);
     PetscLogEventEnd(events().schur, 0, 0, 0, 0);
@@ -302,7 +312,7 @@ void FlowSolver::assemble(Medium &medium, double dt) {
     plugFlow(plug, plugLocal);
     iterate = plugLocal;
   }
-  linearisedRate_ = plug ? convectiveRate(plug) : -1;
+  linearisedRate_ = plug ? oseenRate(plug) : -1;
   AssemblyState st{medLocal_, iterate, dt > 0 ? oldLocal_ : nullptr, dt};
   // The first call creates A_ from the pattern it records (its own log event); later
   // ones re-emit the Fixed part (all but convection and the old level) only when

@@ -80,6 +80,12 @@ public:
   // max over faces of |u|/h (1/s).
   double convectiveRate() const;
   double convectiveRate(Vec state) const;
+  // The Oseen rate the Brinkman Schur block adds as a reaction (1/s): max over c of
+  // |u_c| pi / sqrt(L_c h_c). The convection symbol rho |u| |k| lies between the
+  // lowest (pi/L) and highest (pi/h) resolved wavenumbers; a reaction matches it at
+  // their geometric mean, which balances both ends of the spectrum (|u|/h alone
+  // over-weights it by sqrt(N)/pi: convective slab 188 -> 117 iterations at 128x64x64).
+  double oseenRate(Vec state) const;
 
   Vec state() const { return x_; } // [u v w p] on the staggered DMDA
   const mesh::Grid &grid() const { return grid_; }
@@ -115,7 +121,7 @@ private:
   Mat A_ = nullptr;
   Vec x_ = nullptr, b_ = nullptr, r_ = nullptr;
   Vec xLocal_ = nullptr, oldLocal_ = nullptr, medLocal_ = nullptr;
-  // Convective rate (convectiveRate) of what the last assembly linearised about:
+  // Oseen rate (oseenRate) of what the last assembly linearised about:
   // the plug flow's, or -1 for x_ itself (evaluated when needed).
   double linearisedRate_ = -1;
   KSP ksp_ = nullptr;
