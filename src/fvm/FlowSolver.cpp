@@ -383,6 +383,7 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
     DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, oldLocal_);
   }
   const bool linear = !(asm_.fluid().convection && asm_.fluid().density > 0) && !update_;
+  double prevRes = -1;
   for (int it = 0;; ++it) {
     if (update_) update_(x_, medium);
     assemble(medium, dt);
@@ -431,9 +432,16 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
       return rep;
     }
     setupKsp(dt);
-    // Inexact Picard: each linear solve only needs to beat the nonlinear target.
-    if (!linear) KSPSetTolerances(ksp_, std::max(set_.linearRtol, set_.picardLinearRtol), 0.1 * set_.picardRtol * bnorm, PETSC_DEFAULT,
-                                  set_.linearMaxIt);
+    // Inexact Picard: each linear solve only needs to beat the nonlinear target, by a
+    // margin that grows as the iteration slows. Solve errors e accumulate in a fixed-point
+    // iteration of contraction kappa to about e/(1-kappa), so e <= (1-kappa) target/2,
+    // kappa from the last two residuals (the permeability scene at Re 100 contracts by
+    // 0.96 per step and stalled at 2e-6 against a 1e-6 target with e = target/10).
+    const double kappa = prevRes > 0 ? std::min(0.99, res / prevRes) : 0.0;
+    prevRes = res;
+    if (!linear)
+      KSPSetTolerances(ksp_, std::max(set_.linearRtol, set_.picardLinearRtol),
+                       std::min(0.1, 0.5 * (1 - kappa)) * set_.picardRtol * bnorm, PETSC_DEFAULT, set_.linearMaxIt);
     if (!linearSolve(rep)) return rep;
     KSPConvergedReason reason;
     KSPGetConvergedReason(ksp_, &reason);

@@ -98,12 +98,14 @@ if group == "flow":
         if s:
             fluid_checks(name, s, 0.01, H)
             check(abs(s["achieved_porosity"] - float(n)) < 0.02, f"{name}: achieved porosity {s['achieved_porosity']:.4f}")
-    # Inertial flow, Re = rho U d / mu = 100 on the fibre diameter.
-    r = run(1, PERM, "-inlet_velocity", "1.25")
-    refused("Re 100 with the default caps", r, "flow")
-    name = "Re 100 (-flow_linear_max_it 3000 -flow_picard_max_it 300 -flow_picard_rtol 1e-6)"
-    s = ok_run(name, run(2, PERM, "-inlet_velocity", "1.25", "-flow_linear_max_it", "3000",
-                         "-flow_picard_max_it", "300", "-flow_picard_rtol", "1e-6"))
+    # Inertial flow, Re = rho U d / mu = 100 on the fibre diameter. The Picard iteration
+    # contracts slowly (about 0.96 per step near the end; 30 steps to 1e-8): too few
+    # steps must be refused, the defaults must converge (they stalled near 2e-6 while
+    # the linear tolerance ignored the contraction).
+    r = run(1, PERM, "-inlet_velocity", "1.25", "-flow_picard_max_it", "10")
+    refused("Re 100 with -flow_picard_max_it 10", r, "flow")
+    name = "Re 100 (default caps)"
+    s = ok_run(name, run(2, PERM, "-inlet_velocity", "1.25"))
     if s:
         fluid_checks(name, s, 1.25, H)
         check(1e-3 < s["dimensionless_permeability"] < 0.022,
