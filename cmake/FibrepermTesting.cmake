@@ -1,7 +1,12 @@
 # fibreperm_add_mpi_test(NAME <name> COMMAND <target-or-exe> [ARGS ...] RANKS 1 2 3 [LABELS ...] [TIMEOUT s])
 # Registers one ctest per rank count, named <name>_np<r>. Open MPI as root and
 # oversubscription are handled here so every MPI test runs the same way in CI.
+# OMPI_MCA_pml=ob1: the tests run on one node, and Open MPI's default probing of the
+# UCX and MTL network layers, which it then does not use here, costs 0.2 s per launch
+# (MPI_Init 0.26 -> 0.06 s on this machine).
 set(FIBREPERM_MPIEXEC ${MPIEXEC_EXECUTABLE})
+# The environment of every test, MPI or script (ENVIRONMENT "${FIBREPERM_TEST_ENV}").
+set(FIBREPERM_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_pml=ob1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
 if(NOT FIBREPERM_MPIEXEC)
   set(FIBREPERM_MPIEXEC mpirun)
 endif()
@@ -27,6 +32,6 @@ function(fibreperm_add_mpi_test)
       TIMEOUT ${T_TIMEOUT}
       LABELS "${T_LABELS};np${r}"
       PROCESSORS ${r}
-      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+      ENVIRONMENT "${FIBREPERM_TEST_ENV}")
   endforeach()
 endfunction()

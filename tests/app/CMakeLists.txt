@@ -2,30 +2,30 @@
 foreach(np 1 2)
   add_test(NAME app_bad_input_np${np} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh ${np})
   set_tests_properties(app_bad_input_np${np} PROPERTIES TIMEOUT 300 LABELS "app;np${np}"
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+    ENVIRONMENT "${FIBREPERM_TEST_ENV}")
 endforeach()
 foreach(np 1 2)
   add_test(NAME app_dem_scenes_np${np} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenes.py ${np})
   set_tests_properties(app_dem_scenes_np${np} PROPERTIES TIMEOUT 300 LABELS "app;np${np}"
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+    ENVIRONMENT "${FIBREPERM_TEST_ENV}")
 endforeach()
 add_test(NAME app_permeability COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/permeability.py)
 set_tests_properties(app_permeability PROPERTIES TIMEOUT 300 LABELS "app;couple;np3" PROCESSORS 2
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+  ENVIRONMENT "${FIBREPERM_TEST_ENV}")
 foreach(np 1 2)
   add_test(NAME app_bending_np${np} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bending.py ${np})
   set_tests_properties(app_bending_np${np} PROPERTIES TIMEOUT 600 LABELS "app;np${np}"
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+    ENVIRONMENT "${FIBREPERM_TEST_ENV}")
 endforeach()
 # Load balance (issue 6): -balance particles gives the default's K; K on 1, 2, 4, 8 ranks.
 add_test(NAME app_balance COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/balance.py)
 set_tests_properties(app_balance PROPERTIES TIMEOUT 600 LABELS "app;np8" PROCESSORS 2
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+  ENVIRONMENT "${FIBREPERM_TEST_ENV}")
 add_test(NAME app_accuracy_presets COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_presets.py)
 set_tests_properties(app_accuracy_presets PROPERTIES TIMEOUT 300 LABELS "app;np2" PROCESSORS 2
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+  ENVIRONMENT "${FIBREPERM_TEST_ENV}")
 # Checkpoint/restart (issue 6): resume on another rank count = uninterrupted run; SIGKILL
 # while checkpointing; last good state after a failed step; damaged/incompatible refused.
 add_test(NAME app_restart COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/restart.py)
 set_tests_properties(app_restart PROPERTIES TIMEOUT 900 LABELS "app;np3;restart" PROCESSORS 2
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+  ENVIRONMENT "${FIBREPERM_TEST_ENV}")

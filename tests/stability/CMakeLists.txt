@@ -2,5 +2,5 @@
 foreach(group flow dem bending)
   add_test(NAME stability_${group} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/stability.py ${group})
   set_tests_properties(stability_${group} PROPERTIES TIMEOUT 600 LABELS "stability" PROCESSORS 2
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;FIBREPERM_SOURCE_DIR=${CMAKE_SOURCE_DIR};FIBREPERM_EXE=${CMAKE_BINARY_DIR}/fibreperm")
+    ENVIRONMENT "${FIBREPERM_TEST_ENV}")
 endforeach()
