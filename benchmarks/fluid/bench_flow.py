@@ -14,7 +14,8 @@ ap.add_argument("--ranks", type=int, nargs="+", default=[1, 2])
 ap.add_argument("--quick", action="store_true", help="skip the 128x64x64 slab")
 ap.add_argument("--csv", default=os.path.join(root, "docs", "bench_flow.csv"))
 args = ap.parse_args()
-env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+           OMPI_MCA_pml=os.environ.get("OMPI_MCA_pml", "ob1"))  # one node: no UCX/MTL probing (README)
 
 def slab(nx):
     return ["-scene", "porous_slab", "-domain_size", "0.02,0.01,0.01", "-da_grid_x", str(nx),
