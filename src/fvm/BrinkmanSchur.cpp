@@ -1,6 +1,8 @@
 #include "fvm/BrinkmanSchur.h"
 #include "fvm/FlowSolver.h"
+#include "fvm/LargePages.h"
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 namespace fvm {
@@ -13,17 +15,13 @@ BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &flui
   VecDuplicate(diag_, &tmp_);
   VecDuplicate(diag_, &scale_);
   VecDuplicate(diag_, &unscaled_);
-  // L is a 7-point operator: preallocate 7 entries per row (DMCreateMatrix on the
-  // BOX-stencil layout would reserve 27 and fault in four times the memory).
+  // L is a 7-point operator, filled from CSR rows at the first update (exactly its
+  // pattern; DMCreateMatrix on the BOX-stencil layout would reserve 27 per row).
   PetscInt nloc;
   VecGetLocalSize(diag_, &nloc);
-  MatCreateAIJ(grid.decomposition().comm(), nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE, 7, nullptr, 6, nullptr, &L_);
-  ISLocalToGlobalMapping l2g;
-  DMGetLocalToGlobalMapping(dm1_, &l2g);
-  MatSetLocalToGlobalMapping(L_, l2g, l2g);
-  PetscInt starts[3], dims[3];
-  DMDAGetGhostCorners(dm1_, &starts[0], &starts[1], &starts[2], &dims[0], &dims[1], &dims[2]);
-  MatSetStencil(L_, 3, dims, starts, 1); // as DMCreateMatrix does, for MatSetValuesStencil
+  MatCreate(grid.decomposition().comm(), &L_);
+  MatSetSizes(L_, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE);
+  MatSetType(L_, MATAIJ);
   KSPCreate(grid.decomposition().comm(), &inner_);
   KSPSetOptionsPrefix(inner_, "pressure_");
   KSPSetType(inner_, KSPPREONLY);
@@ -102,38 +100,62 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   const auto N = grid_.cells();
   const double mu = fluid_.viscosity, rho = fluid_.density;
   const double eps = mu / (grid_.spec().length[0] * grid_.spec().length[0]);
-  DM mdm;
-  VecGetDM(mediumLocal, &mdm);
-  const PetscScalar ****m;
-  DMDAVecGetArrayDOFRead(mdm, mediumLocal, &m);
-  auto cellVal = [&](PetscInt i, PetscInt j, PetscInt k, int comp) {
-    PetscInt c[3] = {i, j, k};
-    for (int d = 0; d < 3; ++d)
-      if (!grid_.periodic(d)) c[d] = std::min(std::max(c[d], (PetscInt)0), (PetscInt)N[d] - 1);
-    return m[c[2]][c[1]][c[0]][comp];
-  };
-  auto weight = [&](PetscInt i, PetscInt j, PetscInt k, PetscInt i2, PetscInt j2, PetscInt k2) {
-    const double n1 = cellVal(i, j, k, kN), n2 = cellVal(i2, j2, k2, kN), n = 0.5 * (n1 + n2);
+  // Per ghosted cell (the medium's layout is dm1_'s with kMediumDof): porosity, beta and
+  // the series resistance beta/n^2, so each face costs one division.
+  PetscInt gs[3], gm[3];
+  DMDAGetGhostCorners(dm1_, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
+  const size_t nghost = (size_t)gm[0] * gm[1] * gm[2];
+  LargePageVector<double> por(nghost), res(nghost), beta(nghost);
+  {
+    PetscInt len;
+    VecGetLocalSize(mediumLocal, &len);
+    if ((size_t)len != nghost * kMediumDof) throw std::logic_error("BrinkmanSchur: the medium is not on the grid's ghosted layout");
+    const PetscScalar *mv;
+    VecGetArrayRead(mediumLocal, &mv);
+    for (size_t g = 0; g < nghost; ++g) {
+      const double n = mv[g * kMediumDof + kN];
+      por[g] = n;
+      beta[g] = mv[g * kMediumDof + kBeta];
+      res[g] = beta[g] / (n * n);
+    }
+    VecRestoreArrayRead(mediumLocal, &mv);
+  }
+  auto local = [&](const PetscInt q[3]) { return ((q[2] - gs[2]) * gm[1] + (q[1] - gs[1])) * gm[0] + (q[0] - gs[0]); };
+  auto weight = [&](PetscInt a, PetscInt b2) { // face between ghosted cells a and b2
+    const double n1 = por[a], n2 = por[b2], n = 0.5 * (n1 + n2);
     // same face exchange coefficient as the operator (series resistance beta/n^2)
-    double b = n * n * 0.5 * (cellVal(i, j, k, kBeta) / (n1 * n1) + cellVal(i2, j2, k2, kBeta) / (n2 * n2));
+    double b = n * n * 0.5 * (res[a] + res[b2]);
     if (dt > 0) b += rho * n / dt;
     b += convRate_ * rho * n; // Oseen: convection acts like a reaction rho n |u| k (FlowSolver::oseenRate)
     return n * n / (b + eps);
   };
-  MatZeroEntries(L_);
+  // Rows in owned (global) order, columns global and sorted: the first update creates
+  // L's storage from them (no insertion); later ones overwrite the same pattern.
+  ISLocalToGlobalMapping l2g;
+  DMGetLocalToGlobalMapping(dm1_, &l2g);
+  const PetscInt *globalOf; // ghosted local cell -> global index
+  ISLocalToGlobalMappingGetIndices(l2g, &globalOf);
+  PetscInt nloc, rstart;
+  VecGetLocalSize(diag_, &nloc);
+  VecGetOwnershipRange(diag_, &rstart, nullptr);
+  LargePageVector<PetscInt> ia(nloc + 1, 0), ja;
+  LargePageVector<PetscScalar> va;
+  ja.reserve((size_t)nloc * 7);
+  va.reserve((size_t)nloc * 7);
   PetscScalar ***dg, ***sc;
   DMDAVecGetArray(dm1_, diag_, &dg);
   DMDAVecGetArray(dm1_, scale_, &sc);
   double h[3] = {grid_.h(0), grid_.h(1), grid_.h(2)};
   auto s = grid_.ownedStart(), c = grid_.ownedCount();
+  PetscInt row = 0;
   for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
     for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
-      for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
-        MatStencil row{k, j, i, 0}, cols[7];
+      for (PetscInt i = s[0]; i < s[0] + c[0]; ++i, ++row) {
+        const PetscInt idx[3] = {i, j, k}, lc = local(idx);
+        PetscInt cols[7] = {globalOf[lc]};
         PetscScalar vals[7];
         int nc = 1;
         double diag = 0;
-        const PetscInt idx[3] = {i, j, k};
         for (int d = 0; d < 3; ++d) {
           const double h2 = grid_.h(d) * grid_.h(d);
           for (int side = -1; side <= 1; side += 2) {
@@ -141,26 +163,51 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
             q[d] += side;
             const bool outside = q[d] < 0 || q[d] >= N[d];
             if (outside && !grid_.periodic(d)) {
-              if (d == 0 && side > 0) diag += 2 * weight(i, j, k, i, j, k) / h2; // outlet: p given at h/2
+              if (d == 0 && side > 0) diag += 2 * weight(lc, lc) / h2; // outlet: p given at h/2
               continue; // inlet, walls: no flux
             }
-            const double w = weight(idx[0], idx[1], idx[2], q[0], q[1], q[2]) / h2;
+            const PetscInt lq = local(q);
+            const double w = weight(lc, lq) / h2;
             diag += w;
-            cols[nc] = MatStencil{q[2], q[1], q[0], 0};
+            cols[nc] = globalOf[lq];
             vals[nc++] = -w;
           }
         }
-        cols[0] = row;
         vals[0] = diag;
-        MatSetValuesStencil(L_, 1, &row, nc, cols, vals, ADD_VALUES);
-        dg[k][j][i] = mu / cellVal(i, j, k, kN);
-        sc[k][j][i] = continuityScale(fluid_, h, cellVal(i, j, k, kN), cellVal(i, j, k, kBeta), dt);
+        // sort by column; a column met twice (periodic, two cells across) adds up
+        for (int a = 1; a < nc; ++a)
+          for (int b = a; b > 0 && cols[b] < cols[b - 1]; --b) {
+            std::swap(cols[b], cols[b - 1]);
+            std::swap(vals[b], vals[b - 1]);
+          }
+        for (int a = 0; a < nc; ++a) {
+          if (a > 0 && cols[a] == cols[a - 1]) {
+            va.back() += vals[a];
+            continue;
+          }
+          ja.push_back(cols[a]);
+          va.push_back(vals[a]);
+        }
+        ia[row + 1] = (PetscInt)ja.size();
+        dg[k][j][i] = mu / por[lc];
+        sc[k][j][i] = continuityScale(fluid_, h, por[lc], beta[lc], dt);
       }
-  DMDAVecRestoreArrayDOFRead(mdm, mediumLocal, &m);
+  ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf);
   DMDAVecRestoreArray(dm1_, diag_, &dg);
   DMDAVecRestoreArray(dm1_, scale_, &sc);
-  MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY);
+  if (!filled_) { // storage from the rows (the call that does not match L's type is a no-op)
+    MatSeqAIJSetPreallocationCSR(L_, ia.data(), ja.data(), va.data());
+    MatMPIAIJSetPreallocationCSR(L_, ia.data(), ja.data(), va.data());
+    MatSetOption(L_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);
+    filled_ = true;
+  } else {
+    for (PetscInt r = 0; r < nloc; ++r) {
+      const PetscInt g = rstart + r;
+      MatSetValues(L_, 1, &g, ia[r + 1] - ia[r], ja.data() + ia[r], va.data() + ia[r], INSERT_VALUES);
+    }
+    MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY);
+    MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY);
+  }
   KSPSetOperators(inner_, L_, L_);
   // Set up now, not at the first application: PCMG reads its level options
   // (-pressure_mg_levels_*) here, before the run checks for unused options.

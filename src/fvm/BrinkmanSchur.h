@@ -41,6 +41,7 @@ private:
   Vec diag_ = nullptr, tmp_ = nullptr, scale_ = nullptr, unscaled_ = nullptr; // scale_: continuityScale per cell
   KSP inner_ = nullptr;
   double convRate_ = 0;
+  bool filled_ = false; // L's storage exists (created at the first update)
 };
 
 } // namespace fvm

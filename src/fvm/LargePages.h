@@ -4,13 +4,14 @@
 // first touch then costs one fault per 2 MiB instead of one per 4 KiB. On the
 // benchmark VM a 4 KiB fault costs about 12 us (3 ms per MB touched), and bench C
 // touches about 400 MB. Elsewhere it is harmless: with THP off the advice is ignored.
-// Two users: LargePageAllocator for the assembler's arrays (matrix values and columns,
-// the stored Fixed part, term slots), and PETSc's own allocations (vectors, Krylov
-// bases) through useLargePagesForPetsc().
+// Users: LargePageVector for the assembler's arrays (matrix values and columns, the
+// stored Fixed part, term slots) and the Brinkman Schur block's rows, and PETSc's own
+// allocations (vectors, Krylov bases) through useLargePagesForPetsc().
 #include <cstddef>
 #include <cstdlib>
 #include <new>
 #include <sys/mman.h>
+#include <vector>
 
 namespace fvm {
 
@@ -48,5 +49,7 @@ template <class T> struct LargePageAllocator {
   template <class U> bool operator==(const LargePageAllocator<U> &) const { return true; }
   template <class U> bool operator!=(const LargePageAllocator<U> &) const { return false; }
 };
+
+template <class T> using LargePageVector = std::vector<T, LargePageAllocator<T>>;
 
 } // namespace fvm

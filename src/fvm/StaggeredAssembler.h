@@ -56,7 +56,7 @@ private:
   // in sorted global column order; its emitted Fixed (p = 0) and Variable (p = 1) terms
   // land at slot_[p][slotStart_[p][r] .. slotStart_[p][r+1]) (indices into that row).
   // fixedVals_/fixedRhs_: the Fixed part at the last refresh.
-  template <class T> using BigArray = std::vector<T, LargePageAllocator<T>>;
+  template <class T> using BigArray = LargePageVector<T>;
   BigArray<PetscInt> patternStart_;
   BigArray<unsigned char> slot_[2];
   BigArray<PetscInt> slotStart_[2];
