@@ -96,6 +96,13 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
                                 "with a point-Jacobi velocity block, apply the Schur upper factorisation directly "
                                 "(no sub-matrices) instead of through PCFIELDSPLIT");
   if (opt.helpOnly()) return;
+  // PETSc's diagonal scaling D A D, D = 1/sqrt|diag A|, leaves D = 0 where the diagonal
+  // is 0, as on every continuity row of the saddle point: the scaled system is singular.
+  PetscBool dscale = PETSC_FALSE;
+  PetscOptionsGetBool(nullptr, nullptr, "-flow_ksp_diagonal_scale", &dscale, nullptr);
+  if (dscale)
+    throw InputError("-flow_ksp_diagonal_scale: the continuity rows of the saddle point have a zero diagonal, so "
+                     "the scaled system would be singular (the block preconditioner scales each block already)");
   // A geometric pressure multigrid must be able to halve every direction per level.
   char pc[64] = "";
   PetscBool set = PETSC_FALSE;

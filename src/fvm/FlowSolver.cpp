@@ -112,11 +112,8 @@ void FlowSolver::configureKsp() {
   PCFieldSplitSetIS(pc, "velocity", asm_.velocityRows());
   PCFieldSplitSetIS(pc, "pressure", asm_.pressureRows());
   KSPSetFromOptions(ksp_);
-  // The assembler leaves rows without a Variable part as they are, so A and b must come
-  // back from a solve unchanged: -flow_ksp_diagonal_scale is undone after each solve.
-  PetscBool scaled;
-  KSPGetDiagonalScale(ksp_, &scaled);
-  if (scaled) KSPSetDiagonalScaleFix(ksp_, PETSC_TRUE);
+  // (-flow_ksp_diagonal_scale is refused by the app: the continuity rows' diagonal is 0.
+  // The assembler relies on A and b coming back from a solve unchanged.)
   // Relative tolerances measure the reduction of the current residual, so a
   // Picard step that starts close to the answer does not over-solve.
   KSPConvergedDefaultSetUIRNorm(ksp_);
