@@ -56,16 +56,15 @@ private:
   // in sorted global column order; its emitted Fixed (p = 0) and Variable (p = 1) terms
   // land at slot_[p][slotStart_[p][r] .. slotStart_[p][r+1]) (indices into that row).
   // fixedVals_/fixedRhs_: the Fixed part at the last refresh.
-  template <class T> using BigArray = LargePageVector<T>;
-  BigArray<PetscInt> patternStart_;
-  BigArray<unsigned char> slot_[2];
-  BigArray<PetscInt> slotStart_[2];
-  BigArray<PetscScalar> fixedVals_, fixedRhs_;
+  LargePageVector<PetscInt> patternStart_;
+  LargePageVector<unsigned char> slot_[2];
+  LargePageVector<PetscInt> slotStart_[2];
+  LargePageVector<PetscScalar> fixedVals_, fixedRhs_;
   // The matrix's own storage (MatCreate*AIJWithArrays; freed after it, with the
   // assembler): CSR of the diagonal block [0] (one rank: all of it, with patternStart_
   // as its row starts) and the rest [1].
-  BigArray<PetscInt> matI_[2], matJ_[2];
-  BigArray<PetscScalar> matA_[2];
+  LargePageVector<PetscInt> matI_[2], matJ_[2];
+  LargePageVector<PetscScalar> matA_[2];
   PetscInt rowStart_ = 0;
   IS isU_ = nullptr, isP_ = nullptr;
 };
