@@ -85,12 +85,14 @@ if s and ref:
 
 # --- killed (SIGKILL) while checkpointing every fluid step (1000 DEM steps):
 # checkpoint.h5 always restarts. Whether a kill lands inside a write is timing:
-# a leftover .partial shows it did.
+# a leftover .partial shows it did. The killed run is long enough to be still
+# running at the last kill (end 0.0003 s was reached within 0.83 s on a fast
+# phase of this machine), and the resumed one ends after any checkpoint it can leave.
 mid_write = 0
 KILLS = (0.0, 0.37, 0.83)
 for k, delay in enumerate(KILLS):
     out = os.path.join(work, f"killed{k}")
-    fast = ["-end_time", "0.0003", "-couple_interval", "1000", "-flow_picard_rtol", "1e-8", "-flow_linear_rtol", "1e-10"]
+    fast = ["-end_time", "0.0008", "-couple_interval", "1000", "-flow_picard_rtol", "1e-8", "-flow_linear_rtol", "1e-10"]
     proc = subprocess.Popen(["mpirun", "--oversubscribe", "-n", "2", EXE, *CASE, *fast, "-checkpoint_interval", "1e-9",
                              "-output_dir", out],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
@@ -110,7 +112,7 @@ for k, delay in enumerate(KILLS):
     if not os.path.exists(ck_k):
         check(False, f"kill {k}: no checkpoint.h5 was written within 120 s")
         continue
-    s_k, _, p_k = run(1, f"killed{k}_resumed", "-restart", ck_k, *fast)
+    s_k, _, p_k = run(1, f"killed{k}_resumed", "-restart", ck_k, *fast, "-end_time", "0.0009")
     check(s_k is not None, f"kill {k} ({delay} s after the first checkpoint, SIGKILL): checkpoint.h5 is valid and "
           f"resumes{' from t = %.4g s' % s_k['restart_time_s'] if s_k else ''}"
           f"{' (killed inside a write: .partial left)' if os.path.exists(ck_k + '.partial') else ''}")
