@@ -28,8 +28,11 @@ BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &flui
   PC pc;
   KSPGetPC(inner_, &pc);
   PCSetType(pc, PCHYPRE);
-  setHypreDefaults("-pressure_");
-  KSPSetFromOptions(inner_);
+  {
+    OptionDefaults defaults; // in the database only while inner_ reads them
+    defaults.setHypre("-pressure_");
+    KSPSetFromOptions(inner_);
+  }
   PetscBool isMG;
   PetscObjectTypeCompare((PetscObject)pc, PCMG, &isMG);
   if (isMG) buildHierarchy(pc);

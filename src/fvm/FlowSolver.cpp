@@ -32,26 +32,32 @@ std::string optionString(const char *name, const char *fallback) {
 }
 } // namespace
 
-void setOptionDefault(const char *name, const char *value) {
+void OptionDefaults::set(const char *name, const char *value) {
   PetscBool has = PETSC_FALSE;
   PetscOptionsHasName(nullptr, nullptr, name, &has);
-  if (!has) PetscOptionsSetValue(nullptr, name, value);
+  if (has) return;
+  PetscOptionsSetValue(nullptr, name, value);
+  inserted_.push_back(name);
+}
+
+void OptionDefaults::clear() {
+  for (const std::string &name : inserted_) PetscOptionsClearValue(nullptr, name.c_str());
+  inserted_.clear();
 }
 
 // 3D-tuned BoomerAMG (HMIS coarsening, ext+i interpolation, aggressive first
 // level): about 3x cheaper per cycle than hypre's 2D-oriented defaults here. The
 // pressure (Laplacian-like) block also gets Chebyshev smoothing: bench C's 32 cycles
 // 0.85 -> 0.72 s, the same iteration counts (+-4 %) on the slabs up to 128x64x64.
-void setHypreDefaults(const std::string &prefix, const std::string &defaultType) {
+void OptionDefaults::setHypre(const std::string &prefix, const std::string &defaultType) {
   const char *kv[][2] = {{"strong_threshold", "0.5"}, {"coarsen_type", "HMIS"}, {"interp_type", "ext+i"},
                          {"P_max", "4"}, {"agg_nl", "1"}};
   char type[64];
   std::snprintf(type, sizeof type, "%s", defaultType.c_str());
-  PetscBool set = PETSC_FALSE;
-  PetscOptionsGetString(nullptr, nullptr, (prefix + "pc_type").c_str(), type, sizeof type, &set);
+  PetscOptionsGetString(nullptr, nullptr, (prefix + "pc_type").c_str(), type, sizeof type, nullptr);
   if (std::string(type) != "hypre") return; // never leave unused options behind
-  for (auto &e : kv) setOptionDefault((prefix + "pc_hypre_boomeramg_" + e[0]).c_str(), e[1]);
-  if (prefix == "-pressure_") setOptionDefault("-pressure_pc_hypre_boomeramg_relax_type_all", "Chebyshev");
+  for (auto &e : kv) set((prefix + "pc_hypre_boomeramg_" + e[0]).c_str(), e[1]);
+  if (prefix == "-pressure_") set("-pressure_pc_hypre_boomeramg_relax_type_all", "Chebyshev");
 }
 
 FlowSolver::FlowSolver(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc,
@@ -86,22 +92,22 @@ void FlowSolver::configureKsp() {
                         optionString("-pressure_ksp_type", "preonly") != "preonly";
   // Defaults only for the methods that read them: a user's -flow_ksp_type bcgs or
   // -flow_pc_type lu must not leave them behind as unused options.
-  setOptionDefault("-flow_ksp_type", variable ? "fgmres" : "gmres");
+  defaults_.set("-flow_ksp_type", variable ? "fgmres" : "gmres");
   const std::string kspType = optionString("-flow_ksp_type", "gmres");
-  if (kspType != "preonly") setOptionDefault("-flow_ksp_pc_side", "right");
-  if (kspType == "gmres" || kspType == "fgmres") setOptionDefault("-flow_ksp_gmres_restart", "200");
-  setOptionDefault("-flow_pc_type", "fieldsplit");
+  if (kspType != "preonly") defaults_.set("-flow_ksp_pc_side", "right");
+  if (kspType == "gmres" || kspType == "fgmres") defaults_.set("-flow_ksp_gmres_restart", "200");
+  defaults_.set("-flow_pc_type", "fieldsplit");
   outerPc_ = optionString("-flow_pc_type", "fieldsplit");
   if (outerPc_ == "fieldsplit") {
-    setOptionDefault("-flow_pc_fieldsplit_type", "schur");
-    setOptionDefault("-flow_pc_fieldsplit_schur_fact_type", "upper");
-    setOptionDefault("-flow_pc_fieldsplit_schur_precondition", "selfp");
-    setOptionDefault("-velocity_ksp_type", "preonly"); // its PC is chosen at the first set-up
+    defaults_.set("-flow_pc_fieldsplit_type", "schur");
+    defaults_.set("-flow_pc_fieldsplit_schur_fact_type", "upper");
+    defaults_.set("-flow_pc_fieldsplit_schur_precondition", "selfp");
+    defaults_.set("-velocity_ksp_type", "preonly"); // its PC is chosen at the first set-up
   }
   if (!schur_) { // with the Brinkman Schur PC, -pressure_ steers its inner solve (defaults set there)
-    setOptionDefault("-pressure_ksp_type", "preonly");
-    setOptionDefault("-pressure_pc_type", "hypre");
-    setHypreDefaults("-pressure_");
+    defaults_.set("-pressure_ksp_type", "preonly");
+    defaults_.set("-pressure_pc_type", "hypre");
+    defaults_.setHypre("-pressure_");
   }
   KSPCreate(grid_.decomposition().comm(), &ksp_);
   KSPSetOptionsPrefix(ksp_, "flow_");
@@ -197,7 +203,7 @@ void FlowSolver::chooseVelocityPreconditioner() {
     velocityRatio_ = velocityOffDiagonalRatio();
     velocityPc_ = set_.jacobiDominance > 0 && velocityRatio_ < set_.jacobiDominance ? "jacobi" : "hypre";
   }
-  setHypreDefaults("-velocity_", velocityPc_);
+  defaults_.setHypre("-velocity_", velocityPc_);
 }
 
 // The field split's own application, written out (SchurUpperJacobi), applies when it
@@ -212,11 +218,8 @@ bool FlowSolver::directSchurApplies() const {
   char *all = nullptr;
   PetscOptionsGetAll(nullptr, &all);
   bool other = false;
-  // (-velocity_pc_hypre_*: another solver's AMG defaults, or options a Jacobi block would not read either way)
   for (const char *p = all; (p = std::strstr(p, "-velocity_")); p += 10)
-    if (std::strncmp(p, "-velocity_pc_type", 17) && std::strncmp(p, "-velocity_ksp_type", 18) &&
-        std::strncmp(p, "-velocity_pc_hypre_", 19))
-      other = true;
+    if (std::strncmp(p, "-velocity_pc_type", 17) && std::strncmp(p, "-velocity_ksp_type", 18)) other = true;
   PetscFree(all);
   return !other;
 }
@@ -256,6 +259,7 @@ void FlowSolver::setupKsp(double dt) {
     shell_->attach(pc);
     KSPSetUp(ksp_);
     kspReady_ = true;
+    defaults_.clear(); // every solver object has read its options
     return;
   }
   KSPSetUp(ksp_);
@@ -285,6 +289,7 @@ void FlowSolver::setupKsp(double dt) {
     PetscFree(sub);
   }
   kspReady_ = true;
+  defaults_.clear(); // every solver object has read its options
 }
 
 FlowSolver::Stamp FlowSolver::stampOf(Vec v) {

@@ -14,6 +14,7 @@
 #include "fvm/StaggeredAssembler.h"
 #include <functional>
 #include <string>
+#include <vector>
 #include <memory>
 #include <petscksp.h>
 
@@ -47,11 +48,24 @@ struct SolveReport {
   std::string reason;          // why it stopped if not converged
 };
 
-// Set an option unless the user gave it (users always win).
-void setOptionDefault(const char *name, const char *value);
-// Tuned BoomerAMG defaults for an options prefix such as "-velocity_" (only if its PC,
-// given as <prefix>pc_type or else defaultType, is hypre).
-void setHypreDefaults(const std::string &prefix, const std::string &defaultType = "hypre");
+// Defaults for solver options the user did not give (users always win), in the options
+// database only while a solver reads them: clear() takes out what set() put in, so a
+// second solver in the process, and the unused-option check, never see them.
+class OptionDefaults {
+public:
+  OptionDefaults() = default;
+  OptionDefaults(const OptionDefaults &) = delete;
+  OptionDefaults &operator=(const OptionDefaults &) = delete;
+  ~OptionDefaults() { clear(); }
+  void set(const char *name, const char *value);
+  // Tuned BoomerAMG defaults for an options prefix such as "-velocity_" (only if its PC,
+  // given as <prefix>pc_type or else defaultType, is hypre).
+  void setHypre(const std::string &prefix, const std::string &defaultType = "hypre");
+  void clear();
+
+private:
+  std::vector<std::string> inserted_;
+};
 
 class FlowSolver {
 public:
@@ -124,6 +138,7 @@ private:
   // Oseen rate (oseenRate) of what the last assembly linearised about:
   // the plug flow's, or -1 for x_ itself (evaluated when needed).
   double linearisedRate_ = -1;
+  OptionDefaults defaults_; // ours, until the first set-up has read them
   KSP ksp_ = nullptr;
   std::unique_ptr<BrinkmanSchur> schur_;
   std::unique_ptr<class SchurUpperJacobi> shell_;

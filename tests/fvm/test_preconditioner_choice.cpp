@@ -5,8 +5,12 @@
 //    viscous rows give exactly 1, so AMG is;
 //  * the direct Schur application (SchurUpperJacobi) is the field split's operator:
 //    the same Picard and linear iteration counts and the same solution as
-//    PCFIELDSPLIT to round-off, on a convective Darcy box like bench C.
+//    PCFIELDSPLIT to round-off, on a convective Darcy box like bench C;
+//  * a solver's defaults (-flow_*, -velocity_*, -pressure_*: GMRES restart, field
+//    split, BoomerAMG settings) are out of the options database once it is set up,
+//    so the next solver in the process sees only what the user gave (none here).
 #include "FlowCase.h"
+#include <cstring>
 
 using namespace testing_fp;
 
@@ -27,7 +31,21 @@ struct Outcome {
   double ratio;
   bool direct;
   std::vector<std::vector<double>> x;
+  int leftovers; // -flow_/-velocity_/-pressure_ options in the database after the solve
 };
+
+int solverOptionsInDatabase() {
+  char *all = nullptr;
+  PetscOptionsGetAll(nullptr, &all);
+  int n = 0;
+  for (const char *p = all; (p = std::strchr(p, '-')); ++p)
+    if (!std::strncmp(p, "-flow_", 6) || !std::strncmp(p, "-velocity_", 10) || !std::strncmp(p, "-pressure_", 10)) {
+      say("  left in the options database: %.60s\n", p);
+      ++n;
+    }
+  PetscFree(all);
+  return n;
+}
 
 Outcome solve(bool porous, bool convection, bool direct) {
   fvm::FlowBoundary bc;
@@ -44,6 +62,7 @@ Outcome solve(bool porous, bool convection, bool direct) {
   o.pc = fc.solver->velocityPreconditioner();
   o.ratio = fc.solver->velocityOffDiagonal();
   o.direct = fc.solver->directSchur();
+  o.leftovers = solverOptionsInDatabase();
   for (int c = 0; c < 4; ++c) o.x.push_back(fvm::gatherNatural(fc.grid->dm(), fc.solver->state(), c));
   return o;
 }
@@ -61,6 +80,7 @@ int main(int argc, char **argv) {
     ck.equal("Darcy box: point Jacobi chosen (1 = yes)", o.pc == "jacobi", 1);
     ck.equal("Darcy box: Schur upper factorisation applied directly (1 = yes)", o.direct, 1);
     ck.equal("Darcy box: converged (1 = yes)", o.rep.converged, 1);
+    ck.equal("Darcy box: solver defaults left in the options database", o.leftovers, 0);
   }
   {
     Outcome o = solve(false, false, true);
@@ -69,6 +89,7 @@ int main(int argc, char **argv) {
     ck.below("clear fluid: |ratio - 1| (viscous rows: off-diagonal sum = diagonal)", std::fabs(o.ratio - 1), 1e-12);
     ck.equal("clear fluid: AMG chosen (1 = yes)", o.pc == "hypre", 1);
     ck.equal("clear fluid: field split used (1 = yes)", !o.direct, 1);
+    ck.equal("clear fluid: solver defaults left in the options database", o.leftovers, 0);
   }
   {
     Outcome d = solve(true, true, true), f = solve(true, true, false);
