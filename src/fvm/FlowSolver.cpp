@@ -129,26 +129,27 @@ void FlowSolver::configureKsp() {
   if (!preonly) KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE);
 }
 
-double FlowSolver::convectiveRate(Vec state) const {
-  if (!state) state = x_;
+// max over c of |u_c| / len[c] (1/s)
+double FlowSolver::velocityOverLength(Vec state, const double len[3]) const {
   double rate = 0;
   for (int c = 0; c < 3; ++c) {
     PetscReal m;
     VecStrideNorm(state, c, NORM_INFINITY, &m);
-    rate = std::max(rate, m / grid_.h(c));
+    rate = std::max(rate, m / len[c]);
   }
   return rate;
+}
+
+double FlowSolver::convectiveRate(Vec state) const {
+  const double h[3] = {grid_.h(0), grid_.h(1), grid_.h(2)};
+  return velocityOverLength(state ? state : x_, h);
 }
 double FlowSolver::convectiveRate() const { return convectiveRate(x_); }
 
 double FlowSolver::oseenRate(Vec state) const {
-  double rate = 0;
-  for (int c = 0; c < 3; ++c) {
-    PetscReal m;
-    VecStrideNorm(state, c, NORM_INFINITY, &m);
-    rate = std::max(rate, m * M_PI / std::sqrt(grid_.spec().length[c] * grid_.h(c)));
-  }
-  return rate;
+  double len[3];
+  for (int c = 0; c < 3; ++c) len[c] = std::sqrt(grid_.spec().length[c] * grid_.h(c)) / M_PI;
+  return velocityOverLength(state, len);
 }
 
 double FlowSolver::cflStep(double dtMax) const {

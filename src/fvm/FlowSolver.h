@@ -126,6 +126,7 @@ private:
   double velocityOffDiagonalRatio() const;
   void chooseVelocityPreconditioner();
   bool directSchurApplies() const;
+  double velocityOverLength(Vec state, const double len[3]) const; // max_c |u_c| / len[c]
   // The inlet's plug flow (u = U_inlet / n on every x-face) into plug and, ghosted,
   // plugLocal: the state a steady solve from rest linearises convection about.
   void plugFlow(Vec plug, Vec plugLocal) const;

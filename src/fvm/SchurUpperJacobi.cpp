@@ -33,22 +33,18 @@ void SchurUpperJacobi::attach(PC pc) {
                      "(no sub-matrices); inner solve -pressure_");
 }
 
-// Strided copy between the saddle-point layout and the pressure unknowns, either way
-// (the KSP's work vectors carry no block size, so VecStrideGather/Scatter do not apply).
-enum class Direction { ToPressure, ToFull };
-static PetscErrorCode copyPressure(Vec from, Vec to, Direction dir) {
+// The pressure unknowns of a saddle-point vector (the KSP's work vectors carry no block
+// size, so VecStrideGather does not apply). The way back is fused into applyVelocity.
+static PetscErrorCode gatherPressure(Vec from, Vec to) {
   const PetscScalar *src;
   PetscScalar *dst;
   PetscInt n;
   PetscFunctionBeginUser;
-  PetscCall(VecGetLocalSize(dir == Direction::ToPressure ? to : from, &n));
+  PetscCall(VecGetLocalSize(to, &n));
   PetscCall(VecGetArrayRead(from, &src)); // PCApply's input is read-locked
-  PetscCall(VecGetArray(to, &dst));
-  for (PetscInt i = 0; i < n; ++i) {
-    if (dir == Direction::ToPressure) dst[i] = src[4 * i + kPressure];
-    else dst[4 * i + kPressure] = src[i];
-  }
-  PetscCall(VecRestoreArray(to, &dst));
+  PetscCall(VecGetArrayWrite(to, &dst));
+  for (PetscInt i = 0; i < n; ++i) dst[i] = src[4 * i + kPressure];
+  PetscCall(VecRestoreArrayWrite(to, &dst));
   PetscCall(VecRestoreArrayRead(from, &src));
   PetscFunctionReturn(0);
 }
@@ -179,7 +175,7 @@ PetscErrorCode SchurUpperJacobi::apply(PC pc, Vec r, Vec y) {
   PetscFunctionBeginUser;
   PetscCall(PCShellGetContext(pc, &ctx));
   auto *self = static_cast<SchurUpperJacobi *>(ctx);
-  PetscCall(copyPressure(r, self->rp_, Direction::ToPressure));
+  PetscCall(gatherPressure(r, self->rp_));
   PetscCall(self->schur_.applyInverse(self->rp_, self->yp_));
   PetscCall(self->applyVelocity(r, y));
   PetscFunctionReturn(0);
