@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace fvm {
 namespace {
@@ -59,7 +61,7 @@ struct Stencil {
   double h[3];
   bool per[3];
   mesh::SideKind kind[3];
-  PetscInt gs[3], gm[3];
+  PetscInt gs[3], gm[3], os[3], om[3];
   const PetscScalar *med = nullptr; // ghosted medium, kMediumDof per cell
   const PetscScalar *it = nullptr;  // ghosted iterate (may be null)
   const PetscScalar *old = nullptr; // ghosted old state (may be null)
@@ -75,6 +77,19 @@ struct Stencil {
     DMDAGetGhostCorners(g.dm(), &xs, &ys, &zs, &xm, &ym, &zm);
     gs[0] = xs, gs[1] = ys, gs[2] = zs;
     gm[0] = xm, gm[1] = ym, gm[2] = zm;
+    DMDAGetCorners(g.dm(), &os[0], &os[1], &os[2], &om[0], &om[1], &om[2]);
+  }
+  // Which of the cell's rows (bit c: momentum c, bit 3: continuity) meet no boundary
+  // condition and read only owned cells, so that local order is global order
+  // (DenseRow's fixed template): all four if the layer around the cell is owned, but
+  // for momentum c the next c-face must not be a wall either.
+  unsigned interior(const PetscInt c[3]) const {
+    for (int d = 0; d < 3; ++d)
+      if (c[d] <= os[d] || c[d] >= os[d] + om[d] - 1) return 0;
+    unsigned mask = 15;
+    for (int d = 1; d < 3; ++d)
+      if (!per[d] && c[d] + 2 >= N[d]) mask &= ~(1u << d);
+    return mask;
   }
   PetscInt cellLocal(const PetscInt c[3]) const {
     return ((c[2] - gs[2]) * gm[1] + (c[1] - gs[1])) * gm[0] + (c[0] - gs[0]);
@@ -160,6 +175,180 @@ struct Stencil {
   }
 };
 
+// One row of an interior cell (Stencil::interior) in the fixed column template:
+// local (ghosted) columns in sorted order, the Fixed values per column, and the
+// Variable terms in emission order. The values are those the general emitter gives,
+// summed in the same order (bit-identical; test fvm_interior_kernel).
+struct DenseRow {
+  int n = 0;
+  PetscInt cols[9];
+  PetscScalar fixed[9];
+  double rhsFixed = 0.0, rhsVariable = 0.0;
+  int nv = 0;
+  unsigned char slot[12];
+  PetscScalar val[12];
+  bool variable = false; // Variable terms or right-hand side present
+  void addVariable(int s, double v) {
+    slot[nv] = (unsigned char)s;
+    val[nv++] = v;
+  }
+};
+
+// Column slots of the interior rows, the same for every interior cell: velocity row c
+// couples u_c at the cell and its six neighbours and p at the cell and its +c
+// neighbour; continuity row couples the six faces and the diagonal.
+struct InteriorTemplate {
+  PetscInt velOff[3][9]; // column - 4 * cell, sorted
+  int self[3], minus[3][3], plus[3][3], pLo[3], pHi[3];
+  PetscInt conOff[7];
+  int lo[3], hi[3], diag;
+  PetscInt stride[3];
+  explicit InteriorTemplate(const PetscInt gm[3]) {
+    stride[0] = 1, stride[1] = gm[0], stride[2] = gm[0] * gm[1];
+    for (int c = 0; c < 3; ++c) {
+      std::vector<std::pair<PetscInt, int *>> e;
+      e.push_back({c, &self[c]});
+      for (int d = 0; d < 3; ++d) {
+        e.push_back({-4 * stride[d] + c, &minus[c][d]});
+        e.push_back({4 * stride[d] + c, &plus[c][d]});
+      }
+      e.push_back({3, &pLo[c]});
+      e.push_back({4 * stride[c] + 3, &pHi[c]});
+      sortInto(e, velOff[c]);
+    }
+    std::vector<std::pair<PetscInt, int *>> e;
+    for (int d = 0; d < 3; ++d) {
+      e.push_back({-4 * stride[d] + d, &lo[d]});
+      e.push_back({d, &hi[d]});
+    }
+    e.push_back({3, &diag});
+    sortInto(e, conOff);
+  }
+  static void sortInto(std::vector<std::pair<PetscInt, int *>> &e, PetscInt *off) {
+    std::sort(e.begin(), e.end(), [](const auto &a, const auto &b) { return a.first < b.first; });
+    for (size_t t = 0; t < e.size(); ++t) {
+      off[t] = e[t].first;
+      *e[t].second = (int)t;
+    }
+  }
+};
+
+// The four rows of interior cell lc (ghosted local index): the general emitter's
+// terms with every Affine a plain unknown (mult 1, cst 0) and no clamping, so it runs
+// on direct offsets. Keep the two in step: fvm_interior_kernel compares them.
+void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidProperties &fluid, PetscInt lc,
+                  double dt, bool fixedPart, DenseRow rows[4]) {
+  using Scheme = FluidProperties::Convection;
+  const double mu = fluid.viscosity, rho = fluid.density;
+  const bool conv = fluid.convection && rho > 0, transient = dt > 0;
+  const PetscScalar *med = S.med, *it = S.it, *old = S.old;
+  auto m = [med](PetscInt q, int comp) { return med[q * kMediumDof + comp]; };
+  auto n = [med](PetscInt q) { return med[q * kMediumDof + kN]; };
+  auto itv = [it](PetscInt col) { return it ? it[col] : 0.0; };
+  const double vol = 1.0;
+  for (int c = 0; c < 3; ++c) {
+    DenseRow &r = rows[c];
+    r.n = 9;
+    r.nv = 0;
+    r.rhsFixed = r.rhsVariable = 0.0;
+    r.variable = conv || transient;
+    for (int t = 0; t < 9; ++t) r.cols[t] = lc * 4 + T.velOff[c][t];
+    const PetscInt sc = T.stride[c], lhi = lc + sc;
+    const double hc = S.h[c];
+    const double nlo = n(lc), nhi = n(lhi);
+    const double nf = 0.5 * (nlo + nhi);
+    const int self = T.self[c];
+    // Convective face flux (the emitter's flux lambda): lo/hi are slots, vl/vh the iterate there.
+    auto flux = [&](int lo, int hi, double vl, double vh, double mass, double w, double nn, double h) {
+      const double mp = std::max(mass, 0.0), mm = std::min(mass, 0.0);
+      if (fluid.scheme == Scheme::CentralDeferred) {
+        r.addVariable(lo, w * mp);
+        r.addVariable(hi, w * mm);
+        r.rhsVariable += -w * (0.5 * mass * (vl + vh) - (mp * vl + mm * vh));
+      } else {
+        const double pe = std::fabs(mass) * h / (mu * nn);
+        const double theta = fluid.scheme == Scheme::Hybrid && pe > 2.0 ? 1.0 - 2.0 / pe : 0.0;
+        r.addVariable(lo, w * (theta * mp + (1 - theta) * 0.5 * mass));
+        r.addVariable(hi, w * (theta * mm + (1 - theta) * 0.5 * mass));
+      }
+    };
+    double *fx = r.fixed;
+    if (fixedPart) {
+      std::fill(fx, fx + 9, 0.0);
+      fx[T.pLo[c]] += -nf / hc;
+      fx[T.pHi[c]] += nf / hc;
+      fx[self] += mu * nlo / (hc * hc);
+      fx[T.minus[c][c]] += -mu * nlo / (hc * hc);
+    }
+    const PetscInt cself = lc * 4 + c, cm = (lc - sc) * 4 + c, cp = lhi * 4 + c;
+    const double us = conv ? itv(cself) : 0.0;
+    if (conv) {
+      const double vm = itv(cm);
+      flux(T.minus[c][c], self, vm, us, rho * nlo * 0.5 * (vm + us), -1.0 / hc, nlo, hc);
+    }
+    if (fixedPart) {
+      fx[self] += mu * nhi / (hc * hc);
+      fx[T.plus[c][c]] += -mu * nhi / (hc * hc);
+    }
+    if (conv) {
+      const double vp = itv(cp);
+      flux(self, T.plus[c][c], us, vp, rho * nhi * 0.5 * (us + vp), 1.0 / hc, nhi, hc);
+    }
+    for (int d = 0; d < 3; ++d) {
+      if (d == c) continue;
+      const double hd = S.h[d];
+      const PetscInt sd = T.stride[d];
+      for (int side = -1; side <= 1; side += 2) {
+        const int q = side > 0 ? T.plus[c][d] : T.minus[c][d];
+        double sum = 0;
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b) sum += n(lc + a * sc + side * b * sd);
+        const double ne = 0.25 * sum;
+        if (fixedPart) {
+          const double a = vol * mu * ne / (hd * hd);
+          fx[self] += a;
+          fx[q] += -a;
+        }
+        if (conv) {
+          // transport velocity (component d) on this edge: mean of the two d-faces
+          const PetscInt f0 = side > 0 ? lc : lc - sd;
+          const double vd = 0.5 * (itv(f0 * 4 + d) + itv((f0 + sc) * 4 + d));
+          const double vq = itv((lc + side * sd) * 4 + c);
+          if (side > 0) flux(self, q, us, vq, rho * ne * vd, vol / hd, ne, hd);
+          else flux(q, self, vq, us, rho * ne * vd, -vol / hd, ne, hd);
+        }
+      }
+    }
+    if (fixedPart) {
+      const double fb = nf * nf * 0.5 * (m(lc, kBeta) / (nlo * nlo) + m(lhi, kBeta) / (nhi * nhi));
+      double diag = vol * fb;
+      if (transient) diag += vol * rho * nf / dt;
+      fx[self] += diag;
+      r.rhsFixed += vol * (0.5 * (m(lc, kBetaUp + c) + m(lhi, kBetaUp + c)) +
+                           0.5 * (m(lc, kForce + c) + m(lhi, kForce + c)));
+    }
+    if (transient)
+      r.rhsVariable += vol * rho * (0.5 * (m(lc, kNOld) + m(lhi, kNOld))) * (old ? old[cself] : 0.0) / dt;
+  }
+  // continuity: -div(n u) = -q, weighted by continuityScale
+  DenseRow &r = rows[3];
+  r.n = 7;
+  r.nv = 0;
+  r.rhsFixed = r.rhsVariable = 0.0;
+  r.variable = false;
+  for (int t = 0; t < 7; ++t) r.cols[t] = lc * 4 + T.conOff[t];
+  if (!fixedPart) return;
+  const double nc = n(lc);
+  const double sc = continuityScale(fluid, S.h, nc, m(lc, kBeta), dt);
+  std::fill(r.fixed, r.fixed + 7, 0.0);
+  for (int d = 0; d < 3; ++d) {
+    const PetscInt sd = T.stride[d];
+    r.fixed[T.hi[d]] += -sc * (0.5 * (nc + n(lc + sd))) / S.h[d];
+    r.fixed[T.lo[d]] += sc * (0.5 * (n(lc - sd) + nc)) / S.h[d];
+  }
+  r.rhsFixed += -sc * m(lc, kMassSource);
+}
+
 } // namespace
 
 double StaggeredAssembler::inletVelocity(PetscInt j, PetscInt k, double n) const {
@@ -168,8 +357,9 @@ double StaggeredAssembler::inletVelocity(PetscInt j, PetscInt k, double n) const
 
 // The row sets need no emission: unknowns are interleaved [u v w p] per cell and every
 // rank's range starts at a cell.
-StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc)
-    : grid_(grid), fluid_(fluid), bc_(bc) {
+StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc,
+                                       bool interiorKernel)
+    : grid_(grid), fluid_(fluid), bc_(bc), interiorKernel_(interiorKernel) {
   PetscInt rstart, rend;
   {
     Vec v;
@@ -260,6 +450,21 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
       sumRow(r, slot, count, refresh, fixed, np, vals.data());
       MatSetValuesRow(A, self.rowStart_ + off, vals.data());
     }
+    void row(PetscInt lrow, int comp, const DenseRow &r) {
+      const PetscInt off = offset(lrow, comp);
+      const PetscInt p0 = self.patternStart_[off], np = self.patternStart_[off + 1] - p0;
+      if (np != r.n) throw std::logic_error("StaggeredAssembler: an interior row emitted other terms than its pattern");
+      PetscScalar *fixed = self.fixedVals_.data() + p0;
+      if (refresh) {
+        std::copy(r.fixed, r.fixed + np, fixed);
+        self.fixedRhs_[off] = r.rhsFixed;
+      } else if (!r.variable) return;
+      b[off] = self.fixedRhs_[off] + r.rhsVariable;
+      if (!refresh && r.nv == 0) return;
+      vals.assign(fixed, fixed + np);
+      for (int e = 0; e < r.nv; ++e) vals[r.slot[e]] += r.val[e];
+      MatSetValuesRow(A, self.rowStart_ + off, vals.data());
+    }
   } w{A, nullptr, OwnedOffset(grid_.dm()), *this, refreshFixed, {}};
   VecGetArray(b, &w.b);
   emit(w, s, refreshFixed ? kEmitAll : kEmitVariable);
@@ -337,8 +542,29 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       }
       all.resize(np);
       sumRow(r, slot, count, true, self.fixedVals_.data() + p0, np, all.data());
-      self.fixedRhs_[off] = r.rhs[kFixedPart];
-      b[off] = r.rhs[kFixedPart] + r.rhs[kVariablePart];
+      store(off, r.rhs[kFixedPart], r.rhs[kVariablePart]);
+    }
+    // An interior row: its columns are the template's, already in global order.
+    void row(PetscInt lrow, int comp, const DenseRow &r) {
+      const PetscInt off = offset(lrow, comp);
+      if (off != next++) throw std::logic_error("StaggeredAssembler: rows not emitted in owned order");
+      g.resize(r.n);
+      for (int t = 0; t < r.n; ++t) g[t] = globalOf[r.cols[t]];
+      for (int t = 1; t < r.n; ++t)
+        if (g[t] <= g[t - 1]) throw std::logic_error("StaggeredAssembler: an interior row's columns are not in global order");
+      const PetscInt p0 = self.patternStart_[off], np = r.n;
+      self.patternStart_[off + 1] = p0 + np;
+      self.fixedVals_.insert(self.fixedVals_.end(), r.fixed, r.fixed + np);
+      for (int p = 0; p < 2; ++p) self.slotStart_[p][off + 1] = (PetscInt)self.slot_[p].size();
+      all.assign(r.fixed, r.fixed + np);
+      for (int e = 0; e < r.nv; ++e) all[r.slot[e]] += r.val[e];
+      store(off, r.rhsFixed, r.rhsVariable);
+    }
+    // The row's right-hand side, and its columns g and values all into the matrix's arrays.
+    void store(PetscInt off, double rhsFixed, double rhsVariable) {
+      self.fixedRhs_[off] = rhsFixed;
+      b[off] = rhsFixed + rhsVariable;
+      const PetscInt np = (PetscInt)g.size();
       if (!split) {
         self.matJ_[0].insert(self.matJ_[0].end(), g.begin(), g.end());
         self.matA_[0].insert(self.matA_[0].end(), all.begin(), all.end());
@@ -380,16 +606,26 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
   r.cols.reserve(64);
   r.vals.reserve(64);
   r.parts.reserve(64);
+  const InteriorTemplate T(S.gm);
+  DenseRow dense[4];
+  interiorRows_ = 0;
 
   for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
     for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
       for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i) {
         const PetscInt cell[3] = {i, j, k};
         const PetscInt lcell = S.cellLocal(cell);
+        const unsigned interior = interiorKernel_ ? S.interior(cell) : 0;
+        if (interior) interiorCellRows(S, T, fluid_, lcell, s.dt, fixedPart, dense);
         // ---- momentum, component c, on the +c face of this cell
         for (int c = 0; c < 3; ++c) {
-          r.clear();
           const PetscInt lrow = lcell * 4 + c;
+          if (interior >> c & 1) {
+            sink.row(lrow, c, dense[c]);
+            ++interiorRows_;
+            continue;
+          }
+          r.clear();
           const PetscInt f = cell[c] + 1;
           if (c != 0 && !S.per[c] && f == S.N[c]) { // wall-normal dummy
             if (fixedPart) r.addCol(lrow, dummyDiag);
@@ -516,8 +752,13 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
           sink.row(lrow, c, r);
         }
         // ---- continuity: -div(n u) = -q, weighted by continuityScale
-        r.clear();
         const PetscInt prow = lcell * 4 + 3;
+        if (interior >> 3 & 1) {
+          sink.row(prow, 3, dense[3]);
+          ++interiorRows_;
+          continue;
+        }
+        r.clear();
         if (fixedPart) {
           const double sc = continuityScale(fluid_, S.h, S.medium(cell, kN), S.medium(cell, kBeta), s.dt);
           for (int d = 0; d < 3; ++d) {

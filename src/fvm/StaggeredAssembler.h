@@ -28,7 +28,11 @@ struct AssemblyState {
 
 class StaggeredAssembler {
 public:
-  StaggeredAssembler(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc);
+  // interiorKernel: the rows of cells away from boundaries and rank edges come from a
+  // kernel on direct offsets (5-6x cheaper); false: every row from the general emitter.
+  // Both give the same values bit for bit (test fvm_interior_kernel).
+  StaggeredAssembler(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc,
+                     bool interiorKernel = true);
   ~StaggeredAssembler();
 
   // Assemble A and b at state s. The first call (A null) creates A with exactly the
@@ -42,6 +46,8 @@ public:
   IS pressureRows() const { return isP_; }
   // Known inlet interstitial velocity at boundary cell (j,k) given the porosity there.
   double inletVelocity(PetscInt j, PetscInt k, double n) const;
+  // Rows the interior kernel gave at the last assembly, on this rank.
+  PetscInt interiorRows() const { return interiorRows_; }
   const FluidProperties &fluid() const { return fluid_; }
   const FlowBoundary &boundary() const { return bc_; }
 
@@ -66,6 +72,8 @@ private:
   LargePageVector<PetscInt> matI_[2], matJ_[2];
   LargePageVector<PetscScalar> matA_[2];
   PetscInt rowStart_ = 0;
+  bool interiorKernel_ = true;
+  mutable PetscInt interiorRows_ = 0;
   IS isU_ = nullptr, isP_ = nullptr;
 };
 
