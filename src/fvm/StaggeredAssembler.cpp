@@ -236,8 +236,12 @@ struct InteriorTemplate {
 // The four rows of interior cell lc (ghosted local index): the general emitter's
 // terms with every Affine a plain unknown (mult 1, cst 0) and no clamping, so it runs
 // on direct offsets. Keep the two in step: fvm_interior_kernel compares them.
+// Momentum rows always get their Fixed part too (recomputing it costs about what
+// reading it back would, and leaves 9 stored values per row unallocated: 37 MB on
+// bench C); the continuity row, which has no Variable part, only when refresh.
 void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidProperties &fluid, PetscInt lc,
-                  double dt, bool fixedPart, DenseRow rows[4]) {
+                      double dt, bool refresh, DenseRow rows[4]) {
+  const bool fixedPart = true;
   using Scheme = FluidProperties::Convection;
   const double mu = fluid.viscosity, rho = fluid.density;
   const bool conv = fluid.convection && rho > 0, transient = dt > 0;
@@ -337,7 +341,7 @@ void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidPr
   r.rhsFixed = r.rhsVariable = 0.0;
   r.variable = false;
   for (int t = 0; t < 7; ++t) r.cols[t] = lc * 4 + T.conOff[t];
-  if (!fixedPart) return;
+  if (!refresh) return;
   const double nc = n(lc);
   const double sc = continuityScale(fluid, S.h, nc, m(lc, kBeta), dt);
   std::fill(r.fixed, r.fixed + 7, 0.0);
@@ -436,8 +440,8 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
     std::vector<PetscScalar> vals;
     void row(PetscInt lrow, int comp, Row &r) {
       const PetscInt off = offset(lrow, comp);
-      const PetscInt p0 = self.patternStart_[off], np = self.patternStart_[off + 1] - p0;
-      PetscScalar *fixed = self.fixedVals_.data() + p0;
+      const PetscInt np = self.patternStart_[off + 1] - self.patternStart_[off];
+      PetscScalar *fixed = self.fixedVals_.data() + self.fixedStart_[off];
       const unsigned char *slot[2] = {self.slot_[0].data() + self.slotStart_[0][off],
                                       self.slot_[1].data() + self.slotStart_[1][off]};
       const PetscInt count[2] = {self.slotStart_[0][off + 1] - self.slotStart_[0][off],
@@ -451,17 +455,13 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
       MatSetValuesRow(A, self.rowStart_ + off, vals.data());
     }
     void row(PetscInt lrow, int comp, const DenseRow &r) {
+      if (!refresh && !r.variable) return; // A and b still hold it
       const PetscInt off = offset(lrow, comp);
-      const PetscInt p0 = self.patternStart_[off], np = self.patternStart_[off + 1] - p0;
+      const PetscInt np = self.patternStart_[off + 1] - self.patternStart_[off];
       if (np != r.n) throw std::logic_error("StaggeredAssembler: an interior row emitted other terms than its pattern");
-      PetscScalar *fixed = self.fixedVals_.data() + p0;
-      if (refresh) {
-        std::copy(r.fixed, r.fixed + np, fixed);
-        self.fixedRhs_[off] = r.rhsFixed;
-      } else if (!r.variable) return;
-      b[off] = self.fixedRhs_[off] + r.rhsVariable;
+      b[off] = r.rhsFixed + r.rhsVariable; // its Fixed part is always emitted (interiorCellRows)
       if (!refresh && r.nv == 0) return;
-      vals.assign(fixed, fixed + np);
+      vals.assign(r.fixed, r.fixed + np);
       for (int e = 0; e < r.nv; ++e) vals[r.slot[e]] += r.val[e];
       MatSetValuesRow(A, self.rowStart_ + off, vals.data());
     }
@@ -484,6 +484,7 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
   PetscMPIInt size;
   MPI_Comm_size(comm, &size);
   patternStart_.assign(nloc + 1, 0);
+  fixedStart_.assign(nloc + 1, 0);
   fixedRhs_.assign(nloc, 0.0);
   fixedVals_.clear();
   for (int p = 0; p < 2; ++p) {
@@ -495,7 +496,7 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
   }
   // Reserve beyond the largest rows seen (velocity rows with convection: about 40
   // terms in 15 columns), so the arrays grow without copies; untouched pages cost nothing.
-  fixedVals_.reserve((size_t)nloc * 20);
+  fixedVals_.reserve((size_t)nloc * 20); // generic rows only (fixedStart_)
   slot_[0].reserve((size_t)nloc * 24);
   slot_[1].reserve((size_t)nloc * 24);
   const bool split = size > 1;
@@ -526,9 +527,10 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       std::sort(g.begin(), g.end());
       g.erase(std::unique(g.begin(), g.end()), g.end());
       if (g.size() > 255) throw std::logic_error("StaggeredAssembler: more than 255 columns in a row");
-      const PetscInt p0 = self.patternStart_[off], np = (PetscInt)g.size();
+      const PetscInt p0 = self.patternStart_[off], np = (PetscInt)g.size(), f0 = self.fixedStart_[off];
       self.patternStart_[off + 1] = p0 + np;
-      self.fixedVals_.resize(p0 + np, 0.0);
+      self.fixedStart_[off + 1] = f0 + np;
+      self.fixedVals_.resize(f0 + np, 0.0);
       // Each term's slot in the row, per part; terms sharing a global column add up
       // (e.g. both periodic neighbours when a direction has two cells).
       for (size_t e = 0; e < raw.size(); ++e)
@@ -541,7 +543,7 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
         slot[p] = self.slot_[p].data() + self.slotStart_[p][off];
       }
       all.resize(np);
-      sumRow(r, slot, count, true, self.fixedVals_.data() + p0, np, all.data());
+      sumRow(r, slot, count, true, self.fixedVals_.data() + f0, np, all.data());
       store(off, r.rhs[kFixedPart], r.rhs[kVariablePart]);
     }
     // An interior row: its columns are the template's, already in global order.
@@ -554,7 +556,7 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
         if (g[t] <= g[t - 1]) throw std::logic_error("StaggeredAssembler: an interior row's columns are not in global order");
       const PetscInt p0 = self.patternStart_[off], np = r.n;
       self.patternStart_[off + 1] = p0 + np;
-      self.fixedVals_.insert(self.fixedVals_.end(), r.fixed, r.fixed + np);
+      self.fixedStart_[off + 1] = self.fixedStart_[off]; // nothing stored: the kernel re-emits it
       for (int p = 0; p < 2; ++p) self.slotStart_[p][off + 1] = (PetscInt)self.slot_[p].size();
       all.assign(r.fixed, r.fixed + np);
       for (int e = 0; e < r.nv; ++e) all[r.slot[e]] += r.val[e];

@@ -61,8 +61,10 @@ private:
   // From the first assembly: row r's values are [patternStart_[r], patternStart_[r+1])
   // in sorted global column order; its emitted Fixed (p = 0) and Variable (p = 1) terms
   // land at slot_[p][slotStart_[p][r] .. slotStart_[p][r+1]) (indices into that row).
-  // fixedVals_/fixedRhs_: the Fixed part at the last refresh.
-  LargePageVector<PetscInt> patternStart_;
+  // fixedVals_/fixedRhs_: the Fixed part at the last refresh, of the rows the general
+  // emitter gives (row r's at [fixedStart_[r], fixedStart_[r+1]); the interior kernel
+  // re-emits its rows' Fixed part instead).
+  LargePageVector<PetscInt> patternStart_, fixedStart_;
   LargePageVector<unsigned char> slot_[2];
   LargePageVector<PetscInt> slotStart_[2];
   LargePageVector<PetscScalar> fixedVals_, fixedRhs_;

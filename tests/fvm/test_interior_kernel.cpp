@@ -1,7 +1,8 @@
 // The interior kernel (StaggeredAssembler's direct-offset rows for cells away from
 // boundaries and rank edges) against the general emitter it stands in for: A and b
 // from both, for every convection scheme, steady and transient, at the first assembly
-// and at a Picard re-assembly with a new iterate, on a medium where every field varies.
+// at a Picard re-assembly with a new iterate and at a full one, on a medium where every
+// field varies.
 // They must agree to round-off (they are built to agree bit for bit).
 #include "FlowCase.h"
 #include <petscdmda.h>
@@ -95,20 +96,22 @@ int main(int argc, char **argv) {
         Assembled a, gen;
         DMCreateGlobalVector(grid.dm(), &a.b);
         VecDuplicate(a.b, &gen.b);
-        for (int pass = 0; pass < 2; ++pass) { // the first assembly, then a Picard re-assembly
+        // the first assembly, a Picard re-assembly (Variable part), a full one (medium changed)
+        const char *passName[3] = {"first assembly", "re-assembly", "full re-assembly"};
+        for (int pass = 0; pass < 3; ++pass) {
           fillState(grid, it, 0.4 * pass);
           DMGlobalToLocal(grid.dm(), it, INSERT_VALUES, itLocal);
           fvm::AssemblyState st{medLocal, itLocal, dt > 0 ? oldLocal : nullptr, dt};
-          kernel.assemble(a.A, a.b, st, pass == 0);
-          general.assemble(gen.A, gen.b, st, pass == 0);
+          kernel.assemble(a.A, a.b, st, pass != 1);
+          general.assemble(gen.A, gen.b, st, pass != 1);
           double dm, db;
           compare(a, gen, dm, db);
           char what[160];
           std::snprintf(what, sizeof what, "%s, %s, %s: A, kernel vs general emitter (max rel.)", name,
-                        dt > 0 ? "transient" : "steady", pass ? "re-assembly" : "first assembly");
+                        dt > 0 ? "transient" : "steady", passName[pass]);
           ck.below(what, dm, 1e-14);
           std::snprintf(what, sizeof what, "%s, %s, %s: b, kernel vs general emitter (max rel.)", name,
-                        dt > 0 ? "transient" : "steady", pass ? "re-assembly" : "first assembly");
+                        dt > 0 ? "transient" : "steady", passName[pass]);
           ck.below(what, db, 1e-14);
           if (general.interiorRows() != 0) ck.equal("general emitter: interior-kernel rows", (double)general.interiorRows(), 0);
         }
