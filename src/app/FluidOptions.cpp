@@ -92,6 +92,12 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
                "velocity block: point Jacobi instead of AMG when every velocity row's off-diagonal sum is below "
                "this fraction of its diagonal (Darcy-dominated flow); 0: always AMG; -velocity_pc_type wins",
                0.0, 1.0);
+  solver.pfmgContrast =
+      opt.real("-flow_schur_pfmg_contrast", 10.0, "",
+               "Brinkman Schur block: hypre PFMG (structured multigrid) instead of BoomerAMG where no side is "
+               "periodic and the largest ratio of two face coefficients of a cell is below this; 0: always "
+               "BoomerAMG; -pressure_pc_type wins",
+               0.0);
   solver.directSchur = opt.flag("-flow_schur_direct", true,
                                 "with a point-Jacobi velocity block, apply the Schur upper factorisation directly "
                                 "(no sub-matrices) instead of through PCFIELDSPLIT");
@@ -107,6 +113,13 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
   char pc[64] = "";
   PetscBool set = PETSC_FALSE;
   PetscOptionsGetString(nullptr, nullptr, "-pressure_pc_type", pc, sizeof pc, &set);
+  if (set && std::string(pc) == "pfmg") {
+    if (!solver.brinkmanSchur)
+      throw InputError("-pressure_pc_type pfmg needs -flow_schur brinkman (its structured matrix is the Brinkman operator)");
+    if (grid.sideY == mesh::SideKind::Periodic || grid.sideZ == mesh::SideKind::Periodic)
+      throw InputError("-pressure_pc_type pfmg: hypre's structured matrix (PETSc 3.18) has no periodic sides; "
+                       "-boundary_y and -boundary_z must be slip or wall");
+  }
   if (set && std::string(pc) == "mg") {
     PetscInt levels = 1;
     PetscOptionsGetInt(nullptr, nullptr, "-pressure_pc_mg_levels", &levels, nullptr);
@@ -121,7 +134,7 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
   }
 }
 
-std::string velocityBlockLine(const fvm::FlowSolver &solver) {
+std::string preconditionerLines(const fvm::FlowSolver &solver) {
   char buf[200];
   if (solver.velocityPreconditioner() == "none")
     std::snprintf(buf, sizeof buf, "  no velocity block: -flow_pc_type acts on the whole saddle point\n");
@@ -131,8 +144,21 @@ std::string velocityBlockLine(const fvm::FlowSolver &solver) {
     std::snprintf(buf, sizeof buf, "  velocity block: %s (largest off-diagonal/diagonal ratio %.3g; Jacobi below "
                   "-flow_velocity_jacobi_ratio)\n", solver.velocityPreconditioner().c_str(), solver.velocityOffDiagonal());
   std::string line = buf;
+  const fvm::BrinkmanSchur *schur = solver.brinkmanSchur();
+  if (schur && !schur->innerPreconditioner().empty()) {
+    std::snprintf(buf, sizeof buf, "  Schur block inner solve: %s (coefficient contrast %.3g; PFMG below "
+                  "-flow_schur_pfmg_contrast without periodic sides; -pressure_pc_type wins)\n",
+                  schur->innerPreconditioner().c_str(), schur->coefficientContrast());
+    line += buf;
+  }
   if (solver.directSchur()) line += "  block preconditioner applied directly, without sub-matrices (-flow_schur_direct)\n";
   return line;
+}
+
+std::string pressurePreconditioner(const fvm::FlowSolver &solver) {
+  const fvm::BrinkmanSchur *schur = solver.brinkmanSchur();
+  if (!schur) return "selfp";
+  return schur->innerPreconditioner().empty() ? "none" : schur->innerPreconditioner();
 }
 
 void writeFluidFields(MPI_Comm comm, const std::string &dir, const mesh::Grid &grid, const fvm::FlowSolver &solver,

@@ -16,8 +16,12 @@ struct FluidSetup {
   void read(OptionReader &opt, const mesh::GridSpec &defGrid);
 };
 
-// One line for the run log: which velocity-block preconditioner the solver chose, and why.
-std::string velocityBlockLine(const fvm::FlowSolver &solver);
+// Lines for the run log: which velocity-block and Schur-block preconditioners the solver
+// chose, and why.
+std::string preconditionerLines(const fvm::FlowSolver &solver);
+// The Schur block's inner PC type chosen at set-up (BrinkmanSchur), "selfp" with
+// -flow_schur selfp, "none" without a field split.
+std::string pressurePreconditioner(const fvm::FlowSolver &solver);
 
 // Cell-centred velocity, pressure and porosity of the current state to
 // DIR/fields.h5 + fields.xmf (fills `cells` from the state first).

@@ -7,7 +7,8 @@
 
 namespace fvm {
 
-BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &fluid) : grid_(grid), fluid_(fluid) {
+BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &fluid, double pfmgContrast)
+    : grid_(grid), fluid_(fluid), pfmgContrast_(pfmgContrast) {
   dm1_ = grid.createCompatible(1);
   DMDASetInterpolationType(dm1_, DMDA_Q0); // cell-centred hierarchy for geometric MG
   DMSetMatType(dm1_, MATAIJ);
@@ -15,24 +16,64 @@ BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &flui
   VecDuplicate(diag_, &tmp_);
   VecDuplicate(diag_, &scale_);
   VecDuplicate(diag_, &unscaled_);
-  // L is a 7-point operator, filled from CSR rows at the first update (exactly its
-  // pattern; DMCreateMatrix on the BOX-stencil layout would reserve 27 per row).
-  PetscInt nloc;
-  VecGetLocalSize(diag_, &nloc);
-  MatCreate(grid.decomposition().comm(), &L_);
-  MatSetSizes(L_, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE);
-  MatSetType(L_, MATAIJ);
   KSPCreate(grid.decomposition().comm(), &inner_);
   KSPSetOptionsPrefix(inner_, "pressure_");
   KSPSetType(inner_, KSPPREONLY);
+  // L and the inner PC are made at the first update, which knows L's coefficients.
+}
+
+bool BrinkmanSchur::anyPeriodic() const {
+  return grid_.periodic(0) || grid_.periodic(1) || grid_.periodic(2);
+}
+
+// The inner solve's PC: the user's -pressure_pc_type, else hypre PFMG (structured
+// multigrid: on bench C a third of BoomerAMG's set-up and half its cycle) where L's
+// coefficient is smooth enough for it, else BoomerAMG. PFMG's point smoothers and
+// Galerkin semi-coarsening lose to AMG at coefficient jumps (a 100x40x40 Laplacian with
+// a checkered coefficient: 11/13/25-29 CG iterations at contrasts 1/10/100 against
+// BoomerAMG's 11-12), and PETSc 3.18's structured matrix has no periodic sides.
+void BrinkmanSchur::chooseInnerPreconditioner(double contrast) {
+  contrast_ = contrast;
+  char type[64] = "";
+  PetscBool given = PETSC_FALSE;
+  PetscOptionsGetString(nullptr, nullptr, "-pressure_pc_type", type, sizeof type, &given);
+  if (given) innerPc_ = type;
+  else innerPc_ = !anyPeriodic() && pfmgContrast_ > 0 && contrast < pfmgContrast_ ? PCPFMG : PCHYPRE;
+  if (innerPc_ == PCPFMG && anyPeriodic())
+    throw std::invalid_argument("-pressure_pc_type pfmg: hypre's structured matrix (PETSc 3.18) has no periodic "
+                                "boundaries; use it with slip or wall sides only");
+  MPI_Comm comm = grid_.decomposition().comm();
+  PetscInt nloc;
+  VecGetLocalSize(diag_, &nloc);
+  if (innerPc_ == PCPFMG) {
+    // A star-stencil twin of dm1_ (same ownership, so the same vectors) carries the matrix.
+    const PetscInt *own[3];
+    PetscInt procs[3];
+    DMDAGetOwnershipRanges(dm1_, &own[0], &own[1], &own[2]);
+    DMDAGetInfo(dm1_, nullptr, nullptr, nullptr, nullptr, &procs[0], &procs[1], &procs[2], nullptr, nullptr, nullptr,
+                nullptr, nullptr, nullptr);
+    const auto N = grid_.cells();
+    DMDACreate3d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DMDA_STENCIL_STAR, N[0], N[1], N[2],
+                 procs[0], procs[1], procs[2], 1, 1, own[0], own[1], own[2], &dmStar_);
+    DMSetUp(dmStar_);
+    DMSetMatType(dmStar_, MATHYPRESTRUCT);
+    DMCreateMatrix(dmStar_, &L_);
+  } else {
+    // A 7-point operator, filled from CSR rows (exactly its pattern; DMCreateMatrix on
+    // the BOX-stencil layout would reserve 27 per row).
+    MatCreate(comm, &L_);
+    MatSetSizes(L_, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE);
+    MatSetType(L_, MATAIJ);
+  }
   PC pc;
   KSPGetPC(inner_, &pc);
-  PCSetType(pc, PCHYPRE);
-  {
-    OptionDefaults defaults; // in the database only while inner_ reads them
-    defaults.setHypre("-pressure_");
-    KSPSetFromOptions(inner_);
-  }
+  PCSetType(pc, innerPc_.c_str());
+  OptionDefaults defaults; // in the database only while inner_ reads them
+  defaults.setHypre("-pressure_", innerPc_);
+  // Symmetric red/black Gauss-Seidel: the same cycle count as weighted Jacobi here and
+  // half its set-up (PETSc's PFMG default is Jacobi).
+  if (innerPc_ == PCPFMG) defaults.set("-pressure_pc_pfmg_relax_type", "symmetric-red/black-gauss-seidel");
+  KSPSetFromOptions(inner_);
   PetscBool isMG;
   PetscObjectTypeCompare((PetscObject)pc, PCMG, &isMG);
   if (isMG) buildHierarchy(pc);
@@ -97,6 +138,7 @@ BrinkmanSchur::~BrinkmanSchur() {
   VecDestroy(&scale_);
   VecDestroy(&unscaled_);
   DMDestroy(&dm1_);
+  DMDestroy(&dmStar_);
 }
 
 void BrinkmanSchur::update(Vec mediumLocal, double dt) {
@@ -141,10 +183,12 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   PetscInt nloc, rstart;
   VecGetLocalSize(diag_, &nloc);
   VecGetOwnershipRange(diag_, &rstart, nullptr);
-  LargePageVector<PetscInt> ia(nloc + 1, 0), ja;
+  LargePageVector<PetscInt> ia(nloc + 1, 0), ja, jl; // jl: the same columns, ghosted local (structured L)
   LargePageVector<PetscScalar> va;
   ja.reserve((size_t)nloc * 7);
+  jl.reserve((size_t)nloc * 7);
   va.reserve((size_t)nloc * 7);
+  double contrast = 1; // largest ratio of two face coefficients of one cell
   PetscScalar ***dg, ***sc;
   DMDAVecGetArray(dm1_, diag_, &dg);
   DMDAVecGetArray(dm1_, scale_, &sc);
@@ -155,10 +199,10 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
     for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
       for (PetscInt i = s[0]; i < s[0] + c[0]; ++i, ++row) {
         const PetscInt idx[3] = {i, j, k}, lc = local(idx);
-        PetscInt cols[7] = {globalOf[lc]};
+        PetscInt cols[7] = {globalOf[lc]}, lcols[7] = {lc};
         PetscScalar vals[7];
         int nc = 1;
-        double diag = 0;
+        double diag = 0, wmin = 1e300, wmax = 0;
         for (int d = 0; d < 3; ++d) {
           const double h2 = grid_.h(d) * grid_.h(d);
           for (int side = -1; side <= 1; side += 2) {
@@ -172,15 +216,20 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
             const PetscInt lq = local(q);
             const double w = weight(lc, lq) / h2;
             diag += w;
+            wmin = std::min(wmin, w * h2);
+            wmax = std::max(wmax, w * h2);
+            lcols[nc] = lq;
             cols[nc] = globalOf[lq];
             vals[nc++] = -w;
           }
         }
         vals[0] = diag;
+        if (wmax > 0) contrast = std::max(contrast, wmax / wmin);
         // sort by column; a column met twice (periodic, two cells across) adds up
         for (int a = 1; a < nc; ++a)
           for (int b = a; b > 0 && cols[b] < cols[b - 1]; --b) {
             std::swap(cols[b], cols[b - 1]);
+            std::swap(lcols[b], lcols[b - 1]);
             std::swap(vals[b], vals[b - 1]);
           }
         for (int a = 0; a < nc; ++a) {
@@ -189,6 +238,7 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
             continue;
           }
           ja.push_back(cols[a]);
+          jl.push_back(lcols[a]);
           va.push_back(vals[a]);
         }
         ia[row + 1] = (PetscInt)ja.size();
@@ -198,7 +248,22 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf);
   DMDAVecRestoreArray(dm1_, diag_, &dg);
   DMDAVecRestoreArray(dm1_, scale_, &sc);
-  if (!filled_) { // storage from the rows (the call that does not match L's type is a no-op)
+  if (!L_) {
+    double all = contrast;
+    MPI_Allreduce(&contrast, &all, 1, MPI_DOUBLE, MPI_MAX, grid_.decomposition().comm());
+    chooseInnerPreconditioner(all);
+  }
+  if (innerPc_ == PCPFMG) { // structured storage: rows by local (ghosted) index, the stencil from the columns
+    PetscInt row = 0;
+    for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
+      for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
+        for (PetscInt i = s[0]; i < s[0] + c[0]; ++i, ++row) {
+          const PetscInt idx[3] = {i, j, k}, lc = local(idx);
+          MatSetValuesLocal(L_, 1, &lc, ia[row + 1] - ia[row], jl.data() + ia[row], va.data() + ia[row], INSERT_VALUES);
+        }
+    MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY);
+    MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY);
+  } else if (!filled_) { // storage from the rows (the call that does not match L's type is a no-op)
     MatSeqAIJSetPreallocationCSR(L_, ia.data(), ja.data(), va.data());
     MatMPIAIJSetPreallocationCSR(L_, ia.data(), ja.data(), va.data());
     MatSetOption(L_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);

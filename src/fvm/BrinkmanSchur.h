@@ -11,12 +11,16 @@
 #include "fvm/Medium.h"
 #include "fvm/StaggeredAssembler.h"
 #include <petscksp.h>
+#include <string>
 
 namespace fvm {
 
 class BrinkmanSchur {
 public:
-  BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &fluid);
+  // pfmgContrast: the inner PC is hypre PFMG (structured multigrid) when no side is
+  // periodic and L's largest ratio of two face coefficients of a cell is below this
+  // (0: never), else BoomerAMG; -pressure_pc_type, if given, wins. Chosen at the first update.
+  BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &fluid, double pfmgContrast = 10);
   ~BrinkmanSchur();
   BrinkmanSchur(const BrinkmanSchur &) = delete;
   BrinkmanSchur &operator=(const BrinkmanSchur &) = delete;
@@ -29,18 +33,26 @@ public:
   // z = S^-1 r for r, z on the pressure unknowns (one per cell).
   PetscErrorCode applyInverse(Vec r, Vec z);
   Mat operatorL() const { return L_; }
+  // The inner PC type chosen at the first update ("" before it), and the coefficient
+  // contrast measured for the choice.
+  const std::string &innerPreconditioner() const { return innerPc_; }
+  double coefficientContrast() const { return contrast_; }
   KSP inner() const { return inner_; }
 
 private:
   static PetscErrorCode apply(PC pc, Vec r, Vec z);
   void buildHierarchy(PC pc);
+  void chooseInnerPreconditioner(double contrast);
+  bool anyPeriodic() const;
   const mesh::Grid &grid_;
   FluidProperties fluid_;
-  DM dm1_ = nullptr;
+  DM dm1_ = nullptr, dmStar_ = nullptr; // dmStar_: dm1_'s star-stencil twin for the structured L
   Mat L_ = nullptr;
   Vec diag_ = nullptr, tmp_ = nullptr, scale_ = nullptr, unscaled_ = nullptr; // scale_: continuityScale per cell
   KSP inner_ = nullptr;
   double convRate_ = 0;
+  double pfmgContrast_ = 10, contrast_ = -1;
+  std::string innerPc_;
   bool filled_ = false; // L's storage exists (created at the first update)
 };
 

@@ -68,7 +68,7 @@ FlowSolver::FlowSolver(const mesh::Grid &grid, const FluidProperties &fluid, con
   VecDuplicate(x_, &r_);
   DMCreateLocalVector(grid_.dm(), &xLocal_); // oldLocal_: at the first time step
   VecSet(x_, 0.0);
-  if (settings.brinkmanSchur) schur_ = std::make_unique<BrinkmanSchur>(grid, fluid);
+  if (settings.brinkmanSchur) schur_ = std::make_unique<BrinkmanSchur>(grid, fluid, settings.pfmgContrast);
   configureKsp();
 }
 

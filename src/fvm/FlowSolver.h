@@ -34,6 +34,10 @@ struct SolverSettings {
   // sum is below this fraction of its diagonal (Darcy-dominated everywhere); 0: always AMG.
   // -velocity_pc_type, if given, wins.
   double jacobiDominance = 0.5;
+  // Brinkman Schur block: hypre PFMG (structured multigrid) instead of BoomerAMG for its
+  // inner solve where no side is periodic and the coefficient contrast of L is below
+  // this (BrinkmanSchur); 0: always BoomerAMG. -pressure_pc_type, if given, wins.
+  double pfmgContrast = 10;
   // With a point-Jacobi velocity block, apply the Schur upper factorisation directly
   // (SchurUpperJacobi: no sub-matrices) instead of through PCFIELDSPLIT.
   bool directSchur = true;
@@ -113,6 +117,8 @@ public:
   double velocityOffDiagonal() const { return velocityRatio_; }
   // True when the block preconditioner is applied directly (SchurUpperJacobi).
   bool directSchur() const { return shell_ != nullptr; }
+  // The Brinkman Schur block's inner solver (null with -flow_schur selfp).
+  const BrinkmanSchur *brinkmanSchur() const { return schur_.get(); }
 
 private:
   SolveReport solve(Medium &medium, double dt);

@@ -32,6 +32,8 @@ expect_refused "-da_grid_x" -da_grid_x 0
 expect_refused "-da_grid_y" -da_grid_y -4
 expect_refused "-pressure_pc_mg_levels" -pressure_pc_type mg -pressure_pc_mg_levels 4
 expect_refused "-flow_ksp_diagonal_scale" -flow_ksp_diagonal_scale
+expect_refused "-pressure_pc_type pfmg" -pressure_pc_type pfmg
+expect_refused "-flow_schur_pfmg_contrast" -flow_schur_pfmg_contrast -1
 expect_refused "-domain_size" -domain_size 0.015,-1,0.0008
 expect_refused "-domain_size" -bundle_thickness 0.02
 expect_refused "needs effect 'bonds'" -effects breakage

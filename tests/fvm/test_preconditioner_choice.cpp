@@ -6,6 +6,9 @@
 //  * the direct Schur application (SchurUpperJacobi) is the field split's operator:
 //    the same Picard and linear iteration counts and the same solution as
 //    PCFIELDSPLIT to round-off, on a convective Darcy box like bench C;
+//  * Schur block inner solve: hypre PFMG where L's coefficient is uniform (contrast
+//    exactly 1, slip sides), BoomerAMG where a porous slab puts jumps in it, and
+//    BoomerAMG by request (-flow_schur_pfmg_contrast 0) gives the same solution as PFMG;
 //  * a solver's defaults (-flow_*, -velocity_*, -pressure_*: GMRES restart, field
 //    split, BoomerAMG settings) are out of the options database once it is set up,
 //    so the next solver in the process sees only what the user gave (none here).
@@ -30,6 +33,8 @@ struct Outcome {
   std::string pc;
   double ratio;
   bool direct;
+  std::string pressurePc;
+  double contrast;
   std::vector<std::vector<double>> x;
   int leftovers; // -flow_/-velocity_/-pressure_ options in the database after the solve
 };
@@ -47,21 +52,28 @@ int solverOptionsInDatabase() {
   return n;
 }
 
-Outcome solve(bool porous, bool convection, bool direct) {
+// porous: Darcy resistance everywhere (or, with slab, only in the middle third of x).
+Outcome solve(bool porous, bool convection, bool direct, double pfmgContrast = 10, bool slab = false) {
   fvm::FlowBoundary bc;
   bc.inletSuperficial = [](double, double) { return kU; };
   fvm::SolverSettings s;
   s.picardRtol = 1e-10;
   s.linearRtol = 1e-10;
   s.directSchur = direct;
+  s.pfmgContrast = pfmgContrast;
   FlowCase fc(box(), {kRho, kMu, convection}, bc, s);
   fc.medium->setClearFluid();
-  if (porous) fc.medium->forEachCell([](double, double, double, PetscScalar *v) { v[fvm::kBeta] = kMu / kK; });
+  if (porous)
+    fc.medium->forEachCell([slab](double x, double, double, PetscScalar *v) {
+      if (!slab || (x > 1e-3 / 3 && x < 2e-3 / 3)) v[fvm::kBeta] = kMu / kK;
+    });
   Outcome o;
   o.rep = fc.solver->solveSteady(*fc.medium);
   o.pc = fc.solver->velocityPreconditioner();
   o.ratio = fc.solver->velocityOffDiagonal();
   o.direct = fc.solver->directSchur();
+  o.pressurePc = fc.solver->brinkmanSchur()->innerPreconditioner();
+  o.contrast = fc.solver->brinkmanSchur()->coefficientContrast();
   o.leftovers = solverOptionsInDatabase();
   for (int c = 0; c < 4; ++c) o.x.push_back(fvm::gatherNatural(fc.grid->dm(), fc.solver->state(), c));
   return o;
@@ -81,6 +93,17 @@ int main(int argc, char **argv) {
     ck.equal("Darcy box: Schur upper factorisation applied directly (1 = yes)", o.direct, 1);
     ck.equal("Darcy box: converged (1 = yes)", o.rep.converged, 1);
     ck.equal("Darcy box: solver defaults left in the options database", o.leftovers, 0);
+    say("Darcy box: Schur inner solve %s, coefficient contrast %.15g\n", o.pressurePc.c_str(), o.contrast);
+    ck.below("Darcy box: |L's coefficient contrast - 1| (uniform medium)", std::fabs(o.contrast - 1), 1e-12);
+    ck.equal("Darcy box: PFMG chosen for the Schur inner solve (1 = yes)", o.pressurePc == "pfmg", 1);
+  }
+  {
+    Outcome o = solve(true, false, false, 10, true);
+    say("Darcy slab in clear fluid: Schur inner solve %s, coefficient contrast %.3g\n", o.pressurePc.c_str(),
+        o.contrast);
+    ck.above("slab: L's coefficient contrast (clear fluid against the slab)", o.contrast, 10);
+    ck.equal("slab: BoomerAMG chosen for the Schur inner solve (1 = yes)", o.pressurePc == "hypre", 1);
+    ck.equal("slab: converged (1 = yes)", o.rep.converged, 1);
   }
   {
     Outcome o = solve(false, false, true);
@@ -112,6 +135,24 @@ int main(int argc, char **argv) {
       if (c == 0 || c == 3) worst = std::max(worst, diff / scale); // v, w vanish (slip box)
     }
     ck.below("convective box: max relative difference of u and p, direct vs field split", worst, 1e-10);
+    // the same box with BoomerAMG for the Schur inner solve: another preconditioner, the same answer
+    Outcome b = solve(true, true, true, 0.0);
+    say("convective Darcy box: %s Picard %d linear %d; %s Picard %d linear %d\n", d.pressurePc.c_str(),
+        d.rep.picardIterations, d.rep.linearIterations, b.pressurePc.c_str(), b.rep.picardIterations,
+        b.rep.linearIterations);
+    ck.equal("convective box: PFMG by default, BoomerAMG with contrast limit 0 (1 = yes)",
+             d.pressurePc == "pfmg" && b.pressurePc == "hypre", 1);
+    ck.equal("convective box: BoomerAMG run converged (1 = yes)", b.rep.converged, 1);
+    worst = 0;
+    for (int c = 0; c < 4; ++c) {
+      double scale = 0, diff = 0;
+      for (size_t i = 0; i < d.x[c].size(); ++i) {
+        scale = std::max(scale, std::fabs(b.x[c][i]));
+        diff = std::max(diff, std::fabs(d.x[c][i] - b.x[c][i]));
+      }
+      if (c == 0 || c == 3) worst = std::max(worst, diff / scale);
+    }
+    ck.below("convective box: max relative difference of u and p, PFMG vs BoomerAMG", worst, 1e-9);
   }
   int rc = ck.finish();
   PetscFinalize();

@@ -217,7 +217,7 @@ public:
     PetscLogStagePush(ctx.effects.stage("flow"));
     solver_->prepare(*medium_);
     PetscLogStagePop();
-    ctx.say("%s", velocityBlockLine(*solver_).c_str());
+    ctx.say("%s", preconditionerLines(*solver_).c_str());
   }
 
   bool run(RunContext &ctx, Json &s, std::string &failure) override {
@@ -384,6 +384,8 @@ public:
         .set("max_cfl", maxCfl)
         .set("linear_iterations", (int)linear)
         .set("velocity_preconditioner", solver_->velocityPreconditioner())
+        .set("pressure_preconditioner", pressurePreconditioner(*solver_))
+      .set("pressure_preconditioner", pressurePreconditioner(*solver_))
         .set("max_picard_iterations", maxPicard)
         .set("superficial_velocity", set_.inletVelocity)
         .set("viscosity", set_.fluid.viscosity)

@@ -22,7 +22,7 @@ void ZoneFlow::setup(RunContext &ctx) {
   PetscLogStagePush(ctx.effects.stage("flow"));
   solver_->prepare(*medium_);
   PetscLogStagePop();
-  ctx.say("%s", velocityBlockLine(*solver_).c_str());
+  ctx.say("%s", preconditionerLines(*solver_).c_str());
 }
 
 void ZoneFlow::buildMedium(RunContext &ctx) {
@@ -112,6 +112,7 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
       .set("picard_iterations", rep.picardIterations)
       .set("linear_iterations", rep.linearIterations)
       .set("velocity_preconditioner", solver_->velocityPreconditioner())
+      .set("pressure_preconditioner", pressurePreconditioner(*solver_))
       .set("flow_residual", rep.residual)
       .set("max_divergence_per_s", div)
       .set("superficial_velocity", set_.inletVelocity)
