@@ -176,22 +176,16 @@ struct Stencil {
 };
 
 // One row of an interior cell (Stencil::interior) in the fixed column template:
-// local (ghosted) columns in sorted order, the Fixed values per column, and the
-// Variable terms in emission order. The values are those the general emitter gives,
-// summed in the same order (bit-identical; test fvm_interior_kernel).
+// local (ghosted) columns in sorted order and the row's values, its Fixed part summed
+// first and then the Variable terms added in emission order, as sumRow does for the
+// general emitter (bit-identical; test fvm_interior_kernel).
 struct DenseRow {
   int n = 0;
   PetscInt cols[9];
-  PetscScalar fixed[9];
+  PetscScalar vals[9];
   double rhsFixed = 0.0, rhsVariable = 0.0;
-  int nv = 0;
-  unsigned char slot[12];
-  PetscScalar val[12];
-  bool variable = false; // Variable terms or right-hand side present
-  void addVariable(int s, double v) {
-    slot[nv] = (unsigned char)s;
-    val[nv++] = v;
-  }
+  bool variable = false;       // Variable terms or right-hand side present
+  bool variableMatrix = false; // Variable terms in the matrix (convection)
 };
 
 // Column slots of the interior rows, the same for every interior cell: velocity row c
@@ -239,9 +233,10 @@ struct InteriorTemplate {
 // Momentum rows always get their Fixed part too (recomputing it costs about what
 // reading it back would, and leaves 9 stored values per row unallocated: 37 MB on
 // bench C); the continuity row, which has no Variable part, only when refresh.
+// The diagonal collects 7 Fixed and 6 Variable terms: in scalars, in emission order;
+// every other column gets at most one of each.
 void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidProperties &fluid, PetscInt lc,
                       double dt, bool refresh, DenseRow rows[4]) {
-  const bool fixedPart = true;
   using Scheme = FluidProperties::Convection;
   const double mu = fluid.viscosity, rho = fluid.density;
   const bool conv = fluid.convection && rho > 0, transient = dt > 0;
@@ -253,47 +248,50 @@ void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidPr
   for (int c = 0; c < 3; ++c) {
     DenseRow &r = rows[c];
     r.n = 9;
-    r.nv = 0;
     r.rhsFixed = r.rhsVariable = 0.0;
     r.variable = conv || transient;
+    r.variableMatrix = conv;
     for (int t = 0; t < 9; ++t) r.cols[t] = lc * 4 + T.velOff[c][t];
     const PetscInt sc = T.stride[c], lhi = lc + sc;
     const double hc = S.h[c];
     const double nlo = n(lc), nhi = n(lhi);
     const double nf = 0.5 * (nlo + nhi);
     const int self = T.self[c];
+    double *fx = r.vals; // the Fixed part first; the diagonal's in fself
+    double fself = 0.0;
+    double var[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, varSelf[6];
+    int nSelf = 0;
+    auto put = [&](int slot, double v) {
+      if (slot == self) varSelf[nSelf++] = v;
+      else var[slot] = v;
+    };
     // Convective face flux (the emitter's flux lambda): lo/hi are slots, vl/vh the iterate there.
     auto flux = [&](int lo, int hi, double vl, double vh, double mass, double w, double nn, double h) {
       const double mp = std::max(mass, 0.0), mm = std::min(mass, 0.0);
       if (fluid.scheme == Scheme::CentralDeferred) {
-        r.addVariable(lo, w * mp);
-        r.addVariable(hi, w * mm);
+        put(lo, w * mp);
+        put(hi, w * mm);
         r.rhsVariable += -w * (0.5 * mass * (vl + vh) - (mp * vl + mm * vh));
       } else {
         const double pe = std::fabs(mass) * h / (mu * nn);
         const double theta = fluid.scheme == Scheme::Hybrid && pe > 2.0 ? 1.0 - 2.0 / pe : 0.0;
-        r.addVariable(lo, w * (theta * mp + (1 - theta) * 0.5 * mass));
-        r.addVariable(hi, w * (theta * mm + (1 - theta) * 0.5 * mass));
+        put(lo, w * (theta * mp + (1 - theta) * 0.5 * mass));
+        put(hi, w * (theta * mm + (1 - theta) * 0.5 * mass));
       }
     };
-    double *fx = r.fixed;
-    if (fixedPart) {
-      std::fill(fx, fx + 9, 0.0);
-      fx[T.pLo[c]] += -nf / hc;
-      fx[T.pHi[c]] += nf / hc;
-      fx[self] += mu * nlo / (hc * hc);
-      fx[T.minus[c][c]] += -mu * nlo / (hc * hc);
-    }
+    std::fill(fx, fx + 9, 0.0);
+    fx[T.pLo[c]] = -nf / hc;
+    fx[T.pHi[c]] = nf / hc;
+    fself += mu * nlo / (hc * hc);
+    fx[T.minus[c][c]] = -mu * nlo / (hc * hc);
     const PetscInt cself = lc * 4 + c, cm = (lc - sc) * 4 + c, cp = lhi * 4 + c;
     const double us = conv ? itv(cself) : 0.0;
     if (conv) {
       const double vm = itv(cm);
       flux(T.minus[c][c], self, vm, us, rho * nlo * 0.5 * (vm + us), -1.0 / hc, nlo, hc);
     }
-    if (fixedPart) {
-      fx[self] += mu * nhi / (hc * hc);
-      fx[T.plus[c][c]] += -mu * nhi / (hc * hc);
-    }
+    fself += mu * nhi / (hc * hc);
+    fx[T.plus[c][c]] = -mu * nhi / (hc * hc);
     if (conv) {
       const double vp = itv(cp);
       flux(self, T.plus[c][c], us, vp, rho * nhi * 0.5 * (us + vp), 1.0 / hc, nhi, hc);
@@ -308,11 +306,9 @@ void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidPr
         for (int a = 0; a < 2; ++a)
           for (int b = 0; b < 2; ++b) sum += n(lc + a * sc + side * b * sd);
         const double ne = 0.25 * sum;
-        if (fixedPart) {
-          const double a = vol * mu * ne / (hd * hd);
-          fx[self] += a;
-          fx[q] += -a;
-        }
+        const double a = vol * mu * ne / (hd * hd);
+        fself += a;
+        fx[q] = -a;
         if (conv) {
           // transport velocity (component d) on this edge: mean of the two d-faces
           const PetscInt f0 = side > 0 ? lc : lc - sd;
@@ -323,32 +319,33 @@ void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidPr
         }
       }
     }
-    if (fixedPart) {
-      const double fb = nf * nf * 0.5 * (m(lc, kBeta) / (nlo * nlo) + m(lhi, kBeta) / (nhi * nhi));
-      double diag = vol * fb;
-      if (transient) diag += vol * rho * nf / dt;
-      fx[self] += diag;
-      r.rhsFixed += vol * (0.5 * (m(lc, kBetaUp + c) + m(lhi, kBetaUp + c)) +
-                           0.5 * (m(lc, kForce + c) + m(lhi, kForce + c)));
-    }
+    const double fb = nf * nf * 0.5 * (m(lc, kBeta) / (nlo * nlo) + m(lhi, kBeta) / (nhi * nhi));
+    double diag = vol * fb;
+    if (transient) diag += vol * rho * nf / dt;
+    fself += diag;
+    r.rhsFixed += vol * (0.5 * (m(lc, kBetaUp + c) + m(lhi, kBetaUp + c)) +
+                         0.5 * (m(lc, kForce + c) + m(lhi, kForce + c)));
     if (transient)
       r.rhsVariable += vol * rho * (0.5 * (m(lc, kNOld) + m(lhi, kNOld))) * (old ? old[cself] : 0.0) / dt;
+    // the row: Fixed + Variable (a column without a Variable term adds 0)
+    for (int t = 0; t < 9; ++t) fx[t] += var[t];
+    for (int e = 0; e < nSelf; ++e) fself += varSelf[e];
+    fx[self] = fself;
   }
   // continuity: -div(n u) = -q, weighted by continuityScale
   DenseRow &r = rows[3];
   r.n = 7;
-  r.nv = 0;
   r.rhsFixed = r.rhsVariable = 0.0;
-  r.variable = false;
+  r.variable = r.variableMatrix = false;
   for (int t = 0; t < 7; ++t) r.cols[t] = lc * 4 + T.conOff[t];
   if (!refresh) return;
   const double nc = n(lc);
   const double sc = continuityScale(fluid, S.h, nc, m(lc, kBeta), dt);
-  std::fill(r.fixed, r.fixed + 7, 0.0);
+  std::fill(r.vals, r.vals + 7, 0.0);
   for (int d = 0; d < 3; ++d) {
     const PetscInt sd = T.stride[d];
-    r.fixed[T.hi[d]] += -sc * (0.5 * (nc + n(lc + sd))) / S.h[d];
-    r.fixed[T.lo[d]] += sc * (0.5 * (n(lc - sd) + nc)) / S.h[d];
+    r.vals[T.hi[d]] = -sc * (0.5 * (nc + n(lc + sd))) / S.h[d];
+    r.vals[T.lo[d]] = sc * (0.5 * (n(lc - sd) + nc)) / S.h[d];
   }
   r.rhsFixed += -sc * m(lc, kMassSource);
 }
@@ -460,10 +457,8 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
       const PetscInt np = self.patternStart_[off + 1] - self.patternStart_[off];
       if (np != r.n) throw std::logic_error("StaggeredAssembler: an interior row emitted other terms than its pattern");
       b[off] = r.rhsFixed + r.rhsVariable; // its Fixed part is always emitted (interiorCellRows)
-      if (!refresh && r.nv == 0) return;
-      vals.assign(r.fixed, r.fixed + np);
-      for (int e = 0; e < r.nv; ++e) vals[r.slot[e]] += r.val[e];
-      MatSetValuesRow(A, self.rowStart_ + off, vals.data());
+      if (!refresh && !r.variableMatrix) return;
+      MatSetValuesRow(A, self.rowStart_ + off, r.vals);
     }
   } w{A, nullptr, OwnedOffset(grid_.dm()), *this, refreshFixed, {}};
   VecGetArray(b, &w.b);
@@ -558,8 +553,7 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       self.patternStart_[off + 1] = p0 + np;
       self.fixedStart_[off + 1] = self.fixedStart_[off]; // nothing stored: the kernel re-emits it
       for (int p = 0; p < 2; ++p) self.slotStart_[p][off + 1] = (PetscInt)self.slot_[p].size();
-      all.assign(r.fixed, r.fixed + np);
-      for (int e = 0; e < r.nv; ++e) all[r.slot[e]] += r.val[e];
+      all.assign(r.vals, r.vals + np);
       store(off, r.rhsFixed, r.rhsVariable);
     }
     // The row's right-hand side, and its columns g and values all into the matrix's arrays.
