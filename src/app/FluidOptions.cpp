@@ -94,9 +94,9 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
                0.0, 1.0);
   solver.pfmgContrast =
       opt.real("-flow_schur_pfmg_contrast", 10.0, "",
-               "Brinkman Schur block: hypre PFMG (structured multigrid) instead of BoomerAMG where no side is "
-               "periodic and the largest ratio of two face coefficients of a cell is below this; 0: always "
-               "BoomerAMG; -pressure_pc_type wins",
+               "Brinkman Schur block: hypre PFMG (structured multigrid) instead of BoomerAMG where the velocity "
+               "block is point Jacobi, no side is periodic and the largest ratio of two face coefficients of a "
+               "cell is below this; 0: always BoomerAMG; -pressure_pc_type wins",
                0.0);
   solver.directSchur = opt.flag("-flow_schur_direct", true,
                                 "with a point-Jacobi velocity block, apply the Schur upper factorisation directly "
@@ -147,7 +147,8 @@ std::string preconditionerLines(const fvm::FlowSolver &solver) {
   const fvm::BrinkmanSchur *schur = solver.brinkmanSchur();
   if (schur && !schur->innerPreconditioner().empty()) {
     std::snprintf(buf, sizeof buf, "  Schur block inner solve: %s (coefficient contrast %.3g; PFMG below "
-                  "-flow_schur_pfmg_contrast without periodic sides; -pressure_pc_type wins)\n",
+                  "-flow_schur_pfmg_contrast with a Jacobi velocity block and no periodic side; "
+                  "-pressure_pc_type wins)\n",
                   schur->innerPreconditioner().c_str(), schur->coefficientContrast());
     line += buf;
   }

@@ -31,14 +31,17 @@ bool BrinkmanSchur::anyPeriodic() const {
 // coefficient is smooth enough for it, else BoomerAMG. PFMG's point smoothers and
 // Galerkin semi-coarsening lose to AMG at coefficient jumps (a 100x40x40 Laplacian with
 // a checkered coefficient: 11/13/25-29 CG iterations at contrasts 1/10/100 against
-// BoomerAMG's 11-12), and PETSc 3.18's structured matrix has no periodic sides.
+// BoomerAMG's 11-12), and PETSc 3.18's structured matrix has no periodic sides. In
+// convection-dominated flow (velocity block AMG) it took 40 % more outer iterations
+// than BoomerAMG on the same uniform L (a 50x20x20 box at U = 0.5 and 1 m/s: 182 vs 130,
+// 222 vs 161), so the solver allows it only with the Jacobi velocity block.
 void BrinkmanSchur::chooseInnerPreconditioner(double contrast) {
   contrast_ = contrast;
   char type[64] = "";
   PetscBool given = PETSC_FALSE;
   PetscOptionsGetString(nullptr, nullptr, "-pressure_pc_type", type, sizeof type, &given);
   if (given) innerPc_ = type;
-  else innerPc_ = !anyPeriodic() && pfmgContrast_ > 0 && contrast < pfmgContrast_ ? PCPFMG : PCHYPRE;
+  else innerPc_ = structuredAllowed_ && !anyPeriodic() && pfmgContrast_ > 0 && contrast < pfmgContrast_ ? PCPFMG : PCHYPRE;
   if (innerPc_ == PCPFMG && anyPeriodic())
     throw std::invalid_argument("-pressure_pc_type pfmg: hypre's structured matrix (PETSc 3.18) has no periodic "
                                 "boundaries; use it with slip or wall sides only");

@@ -18,8 +18,9 @@ namespace fvm {
 class BrinkmanSchur {
 public:
   // pfmgContrast: the inner PC is hypre PFMG (structured multigrid) when no side is
-  // periodic and L's largest ratio of two face coefficients of a cell is below this
-  // (0: never), else BoomerAMG; -pressure_pc_type, if given, wins. Chosen at the first update.
+  // periodic, L's largest ratio of two face coefficients of a cell is below this (0:
+  // never) and allowStructured, else BoomerAMG; -pressure_pc_type, if given, wins.
+  // Chosen at the first update.
   BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &fluid, double pfmgContrast = 10);
   ~BrinkmanSchur();
   BrinkmanSchur(const BrinkmanSchur &) = delete;
@@ -28,6 +29,9 @@ public:
   void update(Vec mediumLocal, double dt);
   // Oseen rate |u| k of the current iterate (1/s, FlowSolver::oseenRate), 0 without convection.
   void setConvectionRate(double r) { convRate_ = r; }
+  // Whether the automatic choice may take PFMG (before the first update; the caller
+  // allows it where the velocity block is point Jacobi).
+  void allowStructured(bool yes) { structuredAllowed_ = yes; }
   // Turn a PC (the Schur block's) into this preconditioner.
   void attach(PC pc);
   // z = S^-1 r for r, z on the pressure unknowns (one per cell).
@@ -52,6 +56,7 @@ private:
   KSP inner_ = nullptr;
   double convRate_ = 0;
   double pfmgContrast_ = 10, contrast_ = -1;
+  bool structuredAllowed_ = true;
   std::string innerPc_;
   bool filled_ = false; // L's storage exists (created at the first update)
 };

@@ -239,8 +239,13 @@ void FlowSolver::setupKsp(double dt) {
   if (reuse) return;
   itsAtRebuild_ = -1;
   ++rebuilds_;
+  if (!kspReady_) chooseVelocityPreconditioner();
   if (schur_ && outerPc_ == "fieldsplit") {
     PetscLogEventBegin(events().schur, 0, 0, 0, 0);
+    // PFMG for L only with the Jacobi velocity block (exchange-dominated flow), where it
+    // was measured to pay; with convection-dominated flow it took 40 % more outer
+    // iterations than BoomerAMG (BrinkmanSchur::chooseInnerPreconditioner).
+    if (!kspReady_) schur_->allowStructured(velocityPc_ == "jacobi");
     const bool conv = asm_.fluid().convection && asm_.fluid().density > 0;
     // The Oseen term of the state the operator was linearised about (the plug flow
     // when a steady solve starts from rest: x = 0 would drop it and leave the
@@ -254,7 +259,6 @@ void FlowSolver::setupKsp(double dt) {
   PC pc;
   KSPGetPC(ksp_, &pc);
   if (schur_) PCFieldSplitSetSchurPre(pc, PC_FIELDSPLIT_SCHUR_PRE_USER, schur_->operatorL());
-  chooseVelocityPreconditioner();
   if (directSchurApplies()) {
     shell_ = std::make_unique<SchurUpperJacobi>(A_, *schur_);
     shell_->attach(pc);

@@ -35,8 +35,9 @@ struct SolverSettings {
   // -velocity_pc_type, if given, wins.
   double jacobiDominance = 0.5;
   // Brinkman Schur block: hypre PFMG (structured multigrid) instead of BoomerAMG for its
-  // inner solve where no side is periodic and the coefficient contrast of L is below
-  // this (BrinkmanSchur); 0: always BoomerAMG. -pressure_pc_type, if given, wins.
+  // inner solve where the velocity block is point Jacobi, no side is periodic and the
+  // coefficient contrast of L is below this (BrinkmanSchur); 0: always BoomerAMG.
+  // -pressure_pc_type, if given, wins.
   double pfmgContrast = 10;
   // With a point-Jacobi velocity block, apply the Schur upper factorisation directly
   // (SchurUpperJacobi: no sub-matrices) instead of through PCFIELDSPLIT.

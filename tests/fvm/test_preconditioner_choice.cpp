@@ -7,7 +7,8 @@
 //    the same Picard and linear iteration counts and the same solution as
 //    PCFIELDSPLIT to round-off, on a convective Darcy box like bench C;
 //  * Schur block inner solve: hypre PFMG where L's coefficient is uniform (contrast
-//    exactly 1, slip sides), BoomerAMG where a porous slab puts jumps in it, and
+//    exactly 1, slip sides) and the velocity block Jacobi, BoomerAMG where a porous
+//    slab puts jumps in it or the velocity block is AMG (clear fluid), and
 //    BoomerAMG by request (-flow_schur_pfmg_contrast 0) gives the same solution as PFMG;
 //  * a solver's defaults (-flow_*, -velocity_*, -pressure_*: GMRES restart, field
 //    split, BoomerAMG settings) are out of the options database once it is set up,
@@ -52,7 +53,7 @@ int solverOptionsInDatabase() {
   return n;
 }
 
-// porous: Darcy resistance everywhere (or, with slab, only in the middle third of x).
+// porous: Darcy resistance everywhere; slab: 100 times that in the middle third of x.
 Outcome solve(bool porous, bool convection, bool direct, double pfmgContrast = 10, bool slab = false) {
   fvm::FlowBoundary bc;
   bc.inletSuperficial = [](double, double) { return kU; };
@@ -65,7 +66,7 @@ Outcome solve(bool porous, bool convection, bool direct, double pfmgContrast = 1
   fc.medium->setClearFluid();
   if (porous)
     fc.medium->forEachCell([slab](double x, double, double, PetscScalar *v) {
-      if (!slab || (x > 1e-3 / 3 && x < 2e-3 / 3)) v[fvm::kBeta] = kMu / kK;
+      v[fvm::kBeta] = kMu / kK * (slab && x > 1e-3 / 3 && x < 2e-3 / 3 ? 100 : 1);
     });
   Outcome o;
   o.rep = fc.solver->solveSteady(*fc.medium);
@@ -98,10 +99,13 @@ int main(int argc, char **argv) {
     ck.equal("Darcy box: PFMG chosen for the Schur inner solve (1 = yes)", o.pressurePc == "pfmg", 1);
   }
   {
-    Outcome o = solve(true, false, false, 10, true);
-    say("Darcy slab in clear fluid: Schur inner solve %s, coefficient contrast %.3g\n", o.pressurePc.c_str(),
-        o.contrast);
-    ck.above("slab: L's coefficient contrast (clear fluid against the slab)", o.contrast, 10);
+    // A cell next to the slab has a face at beta (weight 1/beta) and one at the mean
+    // (beta + 100 beta)/2: contrast 50.5 (eps = mu/Lx^2 shifts it by 1e-4).
+    Outcome o = solve(true, false, true, 10, true);
+    say("Darcy slab (100x the resistance) in a Darcy box: velocity block %s, Schur inner solve %s, "
+        "coefficient contrast %.6g\n", o.pc.c_str(), o.pressurePc.c_str(), o.contrast);
+    ck.equal("slab: point Jacobi velocity block (1 = yes)", o.pc == "jacobi", 1);
+    ck.below("slab: |L's coefficient contrast / 50.5 - 1|", std::fabs(o.contrast / 50.5 - 1), 1e-3);
     ck.equal("slab: BoomerAMG chosen for the Schur inner solve (1 = yes)", o.pressurePc == "hypre", 1);
     ck.equal("slab: converged (1 = yes)", o.rep.converged, 1);
   }
@@ -113,6 +117,9 @@ int main(int argc, char **argv) {
     ck.equal("clear fluid: AMG chosen (1 = yes)", o.pc == "hypre", 1);
     ck.equal("clear fluid: field split used (1 = yes)", !o.direct, 1);
     ck.equal("clear fluid: solver defaults left in the options database", o.leftovers, 0);
+    // contrast 1 too, but with an AMG velocity block L keeps BoomerAMG
+    ck.below("clear fluid: |L's coefficient contrast - 1|", std::fabs(o.contrast - 1), 1e-12);
+    ck.equal("clear fluid: BoomerAMG for the Schur inner solve (1 = yes)", o.pressurePc == "hypre", 1);
   }
   {
     Outcome d = solve(true, true, true), f = solve(true, true, false);
