@@ -79,14 +79,19 @@ PetscErrorCode SchurUpperJacobi::findPressureEntries() {
   for (int b = 0; b < 2; ++b) {
     Entries &E = entries_[b];
     E.start.assign(1, 0);
-    E.entry.clear();
     E.cell.clear();
+    E.coef.clear();
     if (!blocks[b]) continue;
     const PetscInt *ia, *ja;
     PetscInt nrows;
     PetscBool done;
     PetscCall(MatGetRowIJ(blocks[b], 0, PETSC_FALSE, PETSC_FALSE, &nrows, &ia, &ja, &done));
     PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_SUP, "SchurUpperJacobi: no row structure");
+    const PetscScalar *a;
+    PetscCall(MatSeqAIJGetArrayRead(blocks[b], &a));
+    E.start.reserve(nrows + 1);
+    E.cell.reserve(nrows / 2 + 8); // two pressure entries per velocity row in the owned block
+    E.coef.reserve(nrows / 2 + 8);
     std::vector<PetscInt> ghostOf; // Ao column -> ghost slot (-1: not a pressure column)
     if (b == 1) {
       PetscInt ncols;
@@ -104,11 +109,12 @@ PetscErrorCode SchurUpperJacobi::findPressureEntries() {
         for (PetscInt e = ia[i]; e < ia[i + 1]; ++e) {
           const PetscInt slot = b == 0 ? (ja[e] % 4 == kPressure ? ja[e] / 4 : -1) : ghostOf[ja[e]];
           if (slot < 0) continue;
-          E.entry.push_back(e);
+          E.coef.push_back(a[e]);
           E.cell.push_back(slot);
         }
-      E.start.push_back((PetscInt)E.entry.size());
+      E.start.push_back((PetscInt)E.cell.size());
     }
+    PetscCall(MatSeqAIJRestoreArrayRead(blocks[b], &a));
     PetscCall(MatRestoreRowIJ(blocks[b], 0, PETSC_FALSE, PETSC_FALSE, &nrows, &ia, &ja, &done));
   }
   PetscCall(VecDestroy(&ghostP_));
@@ -127,19 +133,15 @@ PetscErrorCode SchurUpperJacobi::findPressureEntries() {
 // the velocity rows, owned block first and then the off-rank one (the same products in
 // the same order as MatMult's A [0; y_p], so the result is the field split's).
 PetscErrorCode SchurUpperJacobi::applyVelocity(Vec r, Vec y) {
-  const PetscScalar *rv, *dv, *pv[2] = {nullptr, nullptr}, *a[2] = {nullptr, nullptr};
+  const PetscScalar *rv, *dv, *pv[2] = {nullptr, nullptr};
   PetscScalar *yv;
   PetscInt n;
-  Mat blocks[2] = {A_, nullptr};
   PetscFunctionBeginUser;
   if (toGhost_) {
     PetscCall(VecScatterBegin(toGhost_, yp_, ghostP_, INSERT_VALUES, SCATTER_FORWARD));
     PetscCall(VecScatterEnd(toGhost_, yp_, ghostP_, INSERT_VALUES, SCATTER_FORWARD));
-    PetscCall(MatMPIAIJGetSeqAIJ(A_, &blocks[0], &blocks[1], nullptr));
     PetscCall(VecGetArrayRead(ghostP_, &pv[1]));
-    PetscCall(MatSeqAIJGetArrayRead(blocks[1], &a[1]));
   }
-  PetscCall(MatSeqAIJGetArrayRead(blocks[0], &a[0]));
   PetscCall(VecGetLocalSize(y, &n));
   PetscCall(VecGetArrayRead(r, &rv));
   PetscCall(VecGetArrayRead(invDiag_, &dv));
@@ -154,7 +156,7 @@ PetscErrorCode SchurUpperJacobi::applyVelocity(Vec r, Vec y) {
     PetscScalar bt = 0.0;
     for (int b = 0; b < nb; ++b) {
       const Entries &E = entries_[b];
-      for (PetscInt e = E.start[i]; e < E.start[i + 1]; ++e) bt += a[b][E.entry[e]] * pv[b][E.cell[e]];
+      for (PetscInt e = E.start[i]; e < E.start[i + 1]; ++e) bt += E.coef[e] * pv[b][E.cell[e]];
     }
     yv[i] = dv[i] * (rv[i] + -1.0 * bt);
   }
@@ -162,11 +164,7 @@ PetscErrorCode SchurUpperJacobi::applyVelocity(Vec r, Vec y) {
   PetscCall(VecRestoreArrayRead(yp_, &pv[0]));
   PetscCall(VecRestoreArrayRead(invDiag_, &dv));
   PetscCall(VecRestoreArrayRead(r, &rv));
-  PetscCall(MatSeqAIJRestoreArrayRead(blocks[0], &a[0]));
-  if (toGhost_) {
-    PetscCall(MatSeqAIJRestoreArrayRead(blocks[1], &a[1]));
-    PetscCall(VecRestoreArrayRead(ghostP_, &pv[1]));
-  }
+  if (toGhost_) PetscCall(VecRestoreArrayRead(ghostP_, &pv[1]));
   PetscFunctionReturn(0);
 }
 

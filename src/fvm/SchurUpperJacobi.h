@@ -31,10 +31,14 @@ private:
   PetscErrorCode findPressureEntries();
   PetscErrorCode applyVelocity(Vec r, Vec y); // y_u from r, y_p and A's pressure entries; y_p
   // Per block of A (0: owned columns, 1: off-rank columns), the pressure entries of local
-  // row i: entry[start[i] .. start[i+1]) are offsets into the block's value array and
-  // cell[] the pressure each multiplies (owned: local cell; off-rank: slot in ghostP_).
+  // row i at [start[i], start[i+1]): coef[] their values at set-up (B^T is part of the
+  // Fixed operator, so Picard steps do not change it; the field split also keeps its
+  // sub-matrices from set-up) and cell[] the pressure each multiplies (owned: local
+  // cell; off-rank: slot in ghostP_). Packed, so an application reads 12 bytes per
+  // entry instead of walking A's whole value array (bench C: 44 MB per application).
   struct Entries {
-    std::vector<PetscInt> start, entry, cell;
+    std::vector<PetscInt> start, cell;
+    std::vector<PetscScalar> coef;
   } entries_[2];
   Mat A_;
   BrinkmanSchur &schur_;
