@@ -40,9 +40,7 @@ int main(int argc, char **argv) {
     fvm::FlowBoundary bc;
     bc.inletSuperficial = [U](double, double) { return U; };
     fvm::StaggeredAssembler asmb(grid, fluid, bc);
-    Vec medLocal, state, stateLocal, b;
-    DMCreateLocalVector(medium.dm(), &medLocal);
-    DMGlobalToLocal(medium.dm(), medium.global(), INSERT_VALUES, medLocal);
+    Vec medLocal = medium.ghosted(), state, stateLocal, b;
     DMCreateGlobalVector(grid.dm(), &state);
     DMCreateLocalVector(grid.dm(), &stateLocal);
     VecDuplicate(state, &b);
@@ -78,7 +76,6 @@ int main(int argc, char **argv) {
       line("full re-assembly (medium changed)", *std::min_element(full.begin(), full.end()), median(full));
     }
     MatDestroy(&A);
-    VecDestroy(&medLocal);
     VecDestroy(&state);
     VecDestroy(&stateLocal);
     VecDestroy(&b);

@@ -32,8 +32,7 @@ struct View {
   View(const mesh::Grid &grid, const Medium &medium, Vec state) : g(grid), mdm(medium.dm()) {
     DMGetLocalVector(g.dm(), &sl);
     DMGlobalToLocal(g.dm(), state, INSERT_VALUES, sl);
-    DMGetLocalVector(mdm, &ml);
-    DMGlobalToLocal(mdm, medium.global(), INSERT_VALUES, ml);
+    ml = medium.ghosted();
     DMDAVecGetArrayDOFRead(g.dm(), sl, &x);
     DMDAVecGetArrayDOFRead(mdm, ml, &m);
   }
@@ -41,7 +40,6 @@ struct View {
     DMDAVecRestoreArrayDOFRead(g.dm(), sl, &x);
     DMDAVecRestoreArrayDOFRead(mdm, ml, &m);
     DMRestoreLocalVector(g.dm(), &sl);
-    DMRestoreLocalVector(mdm, &ml);
   }
   double n(PetscInt i, PetscInt j, PetscInt k) const {
     PetscInt c[3] = {i, j, k};

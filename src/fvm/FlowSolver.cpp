@@ -80,7 +80,6 @@ FlowSolver::~FlowSolver() {
   VecDestroy(&r_);
   VecDestroy(&xLocal_);
   VecDestroy(&oldLocal_);
-  VecDestroy(&medLocal_);
 }
 
 void FlowSolver::configureKsp() {
@@ -307,7 +306,7 @@ FlowSolver::Stamp FlowSolver::stampOf(Vec v) {
 void FlowSolver::assemble(Medium &medium, double dt) {
   const Stamp ms = stampOf(medium.global()), xs = stampOf(x_);
   if (dt == 0 && ms == assembledMedium_ && xs == assembledState_) return; // A and b are still those of this state
-  DMGlobalToLocal(medium.dm(), medium.global(), INSERT_VALUES, medLocal_);
+  medLocal_ = medium.ghosted();
   DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, xLocal_);
   Vec iterate = xLocal_;
   PetscReal xmax = 1;
@@ -364,7 +363,6 @@ void FlowSolver::plugFlow(Vec plug, Vec plugLocal) const {
 }
 
 void FlowSolver::prepare(Medium &medium) {
-  if (!medLocal_) DMCreateLocalVector(medium.dm(), &medLocal_);
   if (update_) update_(x_, medium);
   assemble(medium, 0.0);
   setupKsp(0.0);
@@ -384,7 +382,6 @@ SolveReport FlowSolver::step(Medium &medium, double dt) { return solve(medium, d
 
 SolveReport FlowSolver::solve(Medium &medium, double dt) {
   SolveReport rep;
-  if (!medLocal_) DMCreateLocalVector(medium.dm(), &medLocal_);
   if (dt > 0) {
     if (!oldLocal_) DMCreateLocalVector(grid_.dm(), &oldLocal_);
     DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, oldLocal_);

@@ -142,7 +142,8 @@ private:
   SolverSettings set_;
   Mat A_ = nullptr;
   Vec x_ = nullptr, b_ = nullptr, r_ = nullptr;
-  Vec xLocal_ = nullptr, oldLocal_ = nullptr, medLocal_ = nullptr;
+  Vec xLocal_ = nullptr, oldLocal_ = nullptr;
+  Vec medLocal_ = nullptr; // the medium's ghosted copy at the last assembly (Medium::ghosted; not ours)
   // Oseen rate (oseenRate) of what the last assembly linearised about:
   // the plug flow's, or -1 for x_ itself (evaluated when needed).
   double linearisedRate_ = -1;

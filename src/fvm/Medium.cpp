@@ -1,4 +1,5 @@
 #include "fvm/Medium.h"
+#include <petsc/private/petscimpl.h> // PetscObjectStateGet: public in later PETSc, private header in 3.18
 
 namespace fvm {
 
@@ -9,6 +10,7 @@ Medium::Medium(const mesh::Grid &grid) : grid_(grid) {
 }
 
 Medium::~Medium() {
+  VecDestroy(&ghosted_);
   VecDestroy(&global_);
   DMDestroy(&dm_);
 }
@@ -19,6 +21,16 @@ void Medium::setClearFluid() {
     v[kN] = 1.0;
     v[kNOld] = 1.0;
   });
+}
+
+Vec Medium::ghosted() const {
+  PetscObjectState st;
+  PetscObjectStateGet((PetscObject)global_, &st);
+  if (!ghosted_) DMCreateLocalVector(dm_, &ghosted_);
+  else if (st == ghostedFrom_) return ghosted_;
+  DMGlobalToLocal(dm_, global_, INSERT_VALUES, ghosted_);
+  ghostedFrom_ = st;
+  return ghosted_;
 }
 
 void Medium::porosityRange(double &nmin, double &nmax) const {

@@ -22,6 +22,10 @@ public:
 
   DM dm() const { return dm_; }
   Vec global() const { return global_; }
+  // The medium with the grid's ghost layer (stencils read neighbours), one copy for the
+  // solver and the diagnostics: refreshed from global() only when that changed since
+  // the last call (its PETSc object state). Collective when it refreshes.
+  Vec ghosted() const;
   // Clear fluid: n = 1, no exchange, no sources.
   void setClearFluid();
   // Apply fn(x, y, z, values[kMediumDof]) at every owned cell centre.
@@ -33,6 +37,8 @@ private:
   const mesh::Grid &grid_;
   DM dm_ = nullptr;
   Vec global_ = nullptr;
+  mutable Vec ghosted_ = nullptr;
+  mutable PetscObjectState ghostedFrom_ = -1; // global_'s state at the last refresh
 };
 
 template <class Fn> void Medium::forEachCell(Fn fn) {

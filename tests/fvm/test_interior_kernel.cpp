@@ -76,9 +76,7 @@ int main(int argc, char **argv) {
     });
     fvm::FlowBoundary bc;
     bc.inletSuperficial = [](double y, double z) { return 0.01 * (1 + 0.3 * std::sin(500 * y + 800 * z)); };
-    Vec medLocal, it, itLocal, oldLocal;
-    DMCreateLocalVector(medium.dm(), &medLocal);
-    DMGlobalToLocal(medium.dm(), medium.global(), INSERT_VALUES, medLocal);
+    Vec medLocal = medium.ghosted(), it, itLocal, oldLocal;
     DMCreateGlobalVector(grid.dm(), &it);
     DMCreateLocalVector(grid.dm(), &itLocal);
     DMCreateLocalVector(grid.dm(), &oldLocal);
@@ -125,7 +123,6 @@ int main(int argc, char **argv) {
     PetscInt least = interior;
     MPI_Allreduce(&interior, &least, 1, MPIU_INT, MPI_MIN, PETSC_COMM_WORLD);
     ck.above("fewest interior-kernel rows on a rank", (double)least, 4);
-    VecDestroy(&medLocal);
     VecDestroy(&it);
     VecDestroy(&itLocal);
     VecDestroy(&oldLocal);
