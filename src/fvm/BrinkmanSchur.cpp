@@ -30,7 +30,7 @@ bool BrinkmanSchur::anyPeriodic() const {
 // multigrid: on bench C a third of BoomerAMG's set-up and half its cycle) where L's
 // coefficient is smooth enough for it, else BoomerAMG. PFMG's point smoothers and
 // Galerkin semi-coarsening lose to AMG at coefficient jumps (a 100x40x40 Laplacian with
-// a checkered coefficient: 11/13/25-29 CG iterations at contrasts 1/10/100 against
+// a checkered coefficient: 10/13/25-29 CG iterations at contrasts 1/10/100 against
 // BoomerAMG's 11-12), and PETSc 3.18's structured matrix has no periodic sides. In
 // convection-dominated flow (velocity block AMG) it took 40 % more outer iterations
 // than BoomerAMG on the same uniform L (a 50x20x20 box at U = 0.5 and 1 m/s: 182 vs 130,
