@@ -26,8 +26,12 @@ void Medium::setClearFluid() {
 Vec Medium::ghosted() const {
   PetscObjectState st;
   PetscObjectStateGet((PetscObject)global_, &st);
+  // A Vec's state is per process (a write on one rank bumps only its own), and the
+  // refresh is collective: every rank refreshes if any one's part changed.
+  int mine = !ghosted_ || st != ghostedFrom_ ? 1 : 0, any = mine;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, PetscObjectComm((PetscObject)global_));
+  if (!any) return ghosted_;
   if (!ghosted_) DMCreateLocalVector(dm_, &ghosted_);
-  else if (st == ghostedFrom_) return ghosted_;
   DMGlobalToLocal(dm_, global_, INSERT_VALUES, ghosted_);
   ghostedFrom_ = st;
   return ghosted_;

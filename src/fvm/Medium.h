@@ -24,7 +24,7 @@ public:
   Vec global() const { return global_; }
   // The medium with the grid's ghost layer (stencils read neighbours), one copy for the
   // solver and the diagnostics: refreshed from global() only when that changed since
-  // the last call (its PETSc object state). Collective when it refreshes.
+  // the last call on any rank (its PETSc object state). Collective.
   Vec ghosted() const;
   // Clear fluid: n = 1, no exchange, no sources.
   void setClearFluid();
