@@ -29,7 +29,8 @@ struct AssemblyState {
 class StaggeredAssembler {
 public:
   // interiorKernel: the rows of cells away from boundaries and rank edges come from a
-  // kernel on direct offsets (5-6x cheaper); false: every row from the general emitter.
+  // kernel on direct offsets (bench C: 88 % of the rows, and a Picard re-assembly
+  // 0.175 -> 0.045 s); false: every row from the general emitter.
   // Both give the same values bit for bit (test fvm_interior_kernel).
   StaggeredAssembler(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc,
                      bool interiorKernel = true);
