@@ -79,6 +79,20 @@ Outcome solve(bool porous, bool convection, bool direct, double pfmgContrast = 1
   for (int c = 0; c < 4; ++c) o.x.push_back(fvm::gatherNatural(fc.grid->dm(), fc.solver->state(), c));
   return o;
 }
+// Largest difference of u and of p between two solutions, relative to the second's
+// largest value (v and w vanish in the slip box, so they are not compared).
+double uAndPDifference(const Outcome &a, const Outcome &b) {
+  double worst = 0;
+  for (int c : {0, 3}) {
+    double scale = 0, diff = 0;
+    for (size_t i = 0; i < a.x[c].size(); ++i) {
+      scale = std::max(scale, std::fabs(b.x[c][i]));
+      diff = std::max(diff, std::fabs(a.x[c][i] - b.x[c][i]));
+    }
+    worst = std::max(worst, diff / scale);
+  }
+  return worst;
+}
 } // namespace
 
 int main(int argc, char **argv) {
@@ -132,15 +146,7 @@ int main(int argc, char **argv) {
              f.rep.picardIterations);
     ck.equal("convective box: linear iterations, direct vs field split", d.rep.linearIterations,
              f.rep.linearIterations);
-    double worst = 0;
-    for (int c = 0; c < 4; ++c) {
-      double scale = 0, diff = 0;
-      for (size_t i = 0; i < d.x[c].size(); ++i) {
-        scale = std::max(scale, std::fabs(f.x[c][i]));
-        diff = std::max(diff, std::fabs(d.x[c][i] - f.x[c][i]));
-      }
-      if (c == 0 || c == 3) worst = std::max(worst, diff / scale); // v, w vanish (slip box)
-    }
+    const double worst = uAndPDifference(d, f);
     ck.below("convective box: max relative difference of u and p, direct vs field split", worst, 1e-10);
     // the same box with BoomerAMG for the Schur inner solve: another preconditioner, the same answer
     Outcome b = solve(true, true, true, 0.0);
@@ -150,16 +156,7 @@ int main(int argc, char **argv) {
     ck.equal("convective box: PFMG by default, BoomerAMG with contrast limit 0 (1 = yes)",
              d.pressurePc == "pfmg" && b.pressurePc == "hypre", 1);
     ck.equal("convective box: BoomerAMG run converged (1 = yes)", b.rep.converged, 1);
-    worst = 0;
-    for (int c = 0; c < 4; ++c) {
-      double scale = 0, diff = 0;
-      for (size_t i = 0; i < d.x[c].size(); ++i) {
-        scale = std::max(scale, std::fabs(b.x[c][i]));
-        diff = std::max(diff, std::fabs(d.x[c][i] - b.x[c][i]));
-      }
-      if (c == 0 || c == 3) worst = std::max(worst, diff / scale);
-    }
-    ck.below("convective box: max relative difference of u and p, PFMG vs BoomerAMG", worst, 1e-9);
+    ck.below("convective box: max relative difference of u and p, PFMG vs BoomerAMG", uAndPDifference(d, b), 1e-9);
   }
   int rc = ck.finish();
   PetscFinalize();
