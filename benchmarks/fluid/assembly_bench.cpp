@@ -23,6 +23,7 @@ double median(std::vector<double> v) {
 int main(int argc, char **argv) {
   PetscInitialize(&argc, &argv, nullptr, "assembly_bench: assembly throughput on bench C's grid\n");
   fvm::useLargePagesForPetsc(); // as fibreperm does
+  fvm::useLargePagesForHeap(PETSC_COMM_WORLD);
   {
     PetscInt repeat = 10, cells[3] = {100, 40, 40}, three = 3;
     PetscOptionsGetInt(nullptr, nullptr, "-repeat", &repeat, nullptr);

@@ -45,6 +45,7 @@ int main(int argc, char **argv) {
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, nullptr, help);
   if (ierr) return ierr;
   fvm::useLargePagesForPetsc(); // vectors and Krylov bases on huge pages (fvm/LargePages.h)
+  fvm::useLargePagesForHeap(PETSC_COMM_WORLD); // and the rest of the heap
   int rc = 0;
   {
     MPI_Comm comm = PETSC_COMM_WORLD;

@@ -1,6 +1,12 @@
 #include "fvm/LargePages.h"
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <petscsys.h>
+#include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 // PETSc's default allocator (posix_memalign, free, realloc on this configuration):
 // exported by libpetsc, declared only in its private sources.
@@ -27,6 +33,33 @@ void useLargePagesForPetsc() {
 #if defined(PETSC_HAVE_POSIX_MEMALIGN) && !defined(PETSC_HAVE_MEMKIND)
   if (PetscTrMalloc == PetscMallocAlign && PetscTrFree == PetscFreeAlign)
     PetscMallocSet(mallocLarge, PetscFreeAlign, PetscReallocAlign);
+#endif
+}
+
+void useLargePagesForHeap(MPI_Comm comm) {
+  MPI_Comm node;
+  MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int ranksOnNode = 1;
+  MPI_Comm_size(node, &ranksOnNode);
+  MPI_Comm_free(&node);
+#if defined(__GLIBC__)
+  const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || pageSize <= 0) return;
+  const std::size_t share = std::size_t(pages) * std::size_t(pageSize) / 2 / std::size_t(ranksOnNode);
+  const std::size_t reserve = std::min(share, std::size_t(8) << 30) / kHugePage * kHugePage;
+  if (reserve < 32 * kHugePage) return;
+  mallopt(M_TRIM_THRESHOLD, -1); // keep freed memory: it is already faulted in
+  mallopt(M_MMAP_MAX, 0);        // for the one block below: from the heap, not a mapping of its own
+  char *block = static_cast<char *>(std::malloc(reserve));
+  mallopt(M_MMAP_MAX, 65536);    // glibc's default again: blocks of 32 MiB and more get their own mapping
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  if (!block) return;
+  const std::uintptr_t lo = (reinterpret_cast<std::uintptr_t>(block) + kHugePage - 1) / kHugePage * kHugePage;
+  const std::uintptr_t hi = (reinterpret_cast<std::uintptr_t>(block) + reserve) / kHugePage * kHugePage;
+  madvise(reinterpret_cast<void *>(lo), hi - lo, MADV_HUGEPAGE); // advice only
+  std::free(block); // back to the heap's top, where later allocations are carved from
+#else
+  (void)ranksOnNode;
 #endif
 }
 

@@ -9,6 +9,7 @@
 // allocations (vectors, Krylov bases) through useLargePagesForPetsc().
 #include <cstddef>
 #include <cstdlib>
+#include <mpi.h>
 #include <new>
 #include <sys/mman.h>
 #include <vector>
@@ -30,6 +31,17 @@ inline void *allocateHugeAligned(std::size_t bytes) {
 // free, which is free()). Call right after PetscInitialize; it does nothing when PETSc
 // traces memory (-malloc_debug, -malloc_view, ...), so those keep working.
 void useLargePagesForPetsc();
+
+// Everything else (hypre's multigrid, PETSc's index sets and small work arrays, the
+// code's own vectors) comes from glibc malloc's heap in 4 KiB pages: about 20,000
+// first-touch faults on bench C. This grows that heap once by a reserve of address
+// space (half the node's physical memory over its ranks, at most 8 GiB; nothing is
+// touched, so nothing becomes resident) and advises it MADV_HUGEPAGE, so what malloc
+// carves from it later comes in 2 MiB pages. It also turns off trimming, so memory
+// freed and allocated again is not faulted in again. Call right after PetscInitialize
+// (collective on comm). Where the reserve cannot be had (a data-size limit, another
+// malloc) it changes nothing; results never depend on it.
+void useLargePagesForHeap(MPI_Comm comm);
 
 template <class T> struct LargePageAllocator {
   using value_type = T;
