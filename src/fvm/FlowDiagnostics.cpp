@@ -23,40 +23,53 @@ double inletPressure(const std::vector<double> &m) {
 }
 
 namespace {
-// Ghosted access to the state and the medium with the same clamping rules as the operator.
+// Ghosted access to the state and the medium with the same clamping rules as the
+// operator. Flat arrays with the ghost corners (the medium's DMDA has the grid's): the
+// 4-d pointer arrays cost three dependent loads per value and 1.4 MB each to set up.
 struct View {
   const mesh::Grid &g;
-  DM mdm;
   Vec sl = nullptr, ml = nullptr;
-  PetscScalar ****x = nullptr, ****m = nullptr;
-  View(const mesh::Grid &grid, const Medium &medium, Vec state) : g(grid), mdm(medium.dm()) {
+  const PetscScalar *x = nullptr, *m = nullptr;
+  PetscInt N[3], gs[3], gm[3];
+  bool per[3]; // Grid::periodic is out of line: asked once, not per face
+  View(const mesh::Grid &grid, const Medium &medium, Vec state) : g(grid) {
+    for (int d = 0; d < 3; ++d) {
+      N[d] = g.cells()[d];
+      per[d] = g.periodic(d);
+    }
+    DMDAGetGhostCorners(g.dm(), &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
     DMGetLocalVector(g.dm(), &sl);
     DMGlobalToLocal(g.dm(), state, INSERT_VALUES, sl);
     ml = medium.ghosted();
-    DMDAVecGetArrayDOFRead(g.dm(), sl, &x);
-    DMDAVecGetArrayDOFRead(mdm, ml, &m);
+    VecGetArrayRead(sl, &x);
+    VecGetArrayRead(ml, &m);
   }
   ~View() {
-    DMDAVecRestoreArrayDOFRead(g.dm(), sl, &x);
-    DMDAVecRestoreArrayDOFRead(mdm, ml, &m);
+    VecRestoreArrayRead(sl, &x);
+    VecRestoreArrayRead(ml, &m);
     DMRestoreLocalVector(g.dm(), &sl);
   }
+  PetscInt cell(PetscInt i, PetscInt j, PetscInt k) const {
+    return ((k - gs[2]) * gm[1] + (j - gs[1])) * gm[0] + (i - gs[0]);
+  }
+  // Unknown d (0-2 face velocities, 3 pressure) of cell (i,j,k), which may be a ghost.
+  double u(int d, PetscInt i, PetscInt j, PetscInt k) const { return x[cell(i, j, k) * 4 + d]; }
+  double medium(int comp, PetscInt i, PetscInt j, PetscInt k) const { return m[cell(i, j, k) * kMediumDof + comp]; }
   double n(PetscInt i, PetscInt j, PetscInt k) const {
     PetscInt c[3] = {i, j, k};
     for (int d = 0; d < 3; ++d)
-      if (!g.periodic(d)) c[d] = std::min(std::max(c[d], (PetscInt)0), (PetscInt)g.cells()[d] - 1);
-    return m[c[2]][c[1]][c[0]][kN];
+      if (!per[d]) c[d] = std::min(std::max(c[d], (PetscInt)0), N[d] - 1);
+    return medium(kN, c[0], c[1], c[2]);
   }
   // Superficial flux density n u on the +d face of cell (i,j,k) (m/s).
   double faceFlux(const StaggeredAssembler &a, int d, PetscInt i, PetscInt j, PetscInt k) const {
-    PetscInt c[3] = {i, j, k};
-    const PetscInt N = g.cells()[d];
-    if (d != 0 && !g.periodic(d) && (c[d] < 0 || c[d] >= N - 1)) return 0.0; // walls
+    const PetscInt c[3] = {i, j, k};
+    if (d != 0 && !per[d] && (c[d] < 0 || c[d] >= N[d] - 1)) return 0.0; // walls
     if (d == 0 && c[0] < 0) return a.boundary().inletSuperficial(g.centre(1, j), g.centre(2, k));
     PetscInt hi[3] = {i, j, k};
     hi[d] += 1;
     const double nf = 0.5 * (n(i, j, k) + n(hi[0], hi[1], hi[2]));
-    return nf * x[k][j][i][d];
+    return nf * u(d, i, j, k);
   }
 };
 } // namespace
@@ -64,14 +77,28 @@ struct View {
 double maxDivergence(const StaggeredAssembler &asmb, const mesh::Grid &grid, const Medium &medium, Vec state) {
   View v(grid, medium, state);
   double worst = 0;
+  const double h[3] = {grid.h(0), grid.h(1), grid.h(2)};
+  const PetscInt sx = kMediumDof, sy = v.gm[0] * kMediumDof, sz = v.gm[0] * v.gm[1] * kMediumDof;
   auto s = grid.ownedStart(), c = grid.ownedCount();
   for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
     for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
       for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
-        double div = (v.faceFlux(asmb, 0, i, j, k) - v.faceFlux(asmb, 0, i - 1, j, k)) / grid.h(0) +
-                     (v.faceFlux(asmb, 1, i, j, k) - v.faceFlux(asmb, 1, i, j - 1, k)) / grid.h(1) +
-                     (v.faceFlux(asmb, 2, i, j, k) - v.faceFlux(asmb, 2, i, j, k - 1)) / grid.h(2);
-        div -= v.m[k][j][i][kMassSource];
+        double div;
+        if (i > 0 && i + 1 < v.N[0] && j > 0 && j + 1 < v.N[1] && k > 0 && k + 1 < v.N[2]) {
+          // Away from every side no face is known and no neighbour is clamped: faceFlux's
+          // arithmetic on direct offsets (same operations, same order).
+          const PetscInt lc = v.cell(i, j, k);
+          const PetscScalar *n = v.m + lc * kMediumDof + kN, *x = v.x + lc * 4;
+          const double n0 = n[0];
+          div = (0.5 * (n0 + n[sx]) * x[0] - 0.5 * (n[-sx] + n0) * x[-4]) / h[0] +
+                (0.5 * (n0 + n[sy]) * x[1] - 0.5 * (n[-sy] + n0) * x[1 - 4 * v.gm[0]]) / h[1] +
+                (0.5 * (n0 + n[sz]) * x[2] - 0.5 * (n[-sz] + n0) * x[2 - 4 * v.gm[0] * v.gm[1]]) / h[2];
+        } else {
+          div = (v.faceFlux(asmb, 0, i, j, k) - v.faceFlux(asmb, 0, i - 1, j, k)) / h[0] +
+                (v.faceFlux(asmb, 1, i, j, k) - v.faceFlux(asmb, 1, i, j - 1, k)) / h[1] +
+                (v.faceFlux(asmb, 2, i, j, k) - v.faceFlux(asmb, 2, i, j, k - 1)) / h[2];
+        }
+        div -= v.medium(kMassSource, i, j, k);
         worst = std::max(worst, std::fabs(div));
       }
   double out;
@@ -128,15 +155,15 @@ void CellFields::fill(const StaggeredAssembler &asmb, const mesh::Grid &grid, co
       for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
         const double nc = v.n(i, j, k);
         // Interstitial velocity at the centre: mean of the two face velocities.
-        const double uw = i == 0 ? asmb.inletVelocity(j, k, nc) : v.x[k][j][i - 1][0];
-        u[k][j][i][0] = 0.5 * (uw + v.x[k][j][i][0]);
-        const double vs = (!grid.periodic(1) && j == 0) ? 0.0 : v.x[k][j - 1][i][1];
-        const double vn = (!grid.periodic(1) && j == N[1] - 1) ? 0.0 : v.x[k][j][i][1];
+        const double uw = i == 0 ? asmb.inletVelocity(j, k, nc) : v.u(0, i - 1, j, k);
+        u[k][j][i][0] = 0.5 * (uw + v.u(0, i, j, k));
+        const double vs = (!v.per[1] && j == 0) ? 0.0 : v.u(1, i, j - 1, k);
+        const double vn = (!v.per[1] && j == N[1] - 1) ? 0.0 : v.u(1, i, j, k);
         u[k][j][i][1] = 0.5 * (vs + vn);
-        const double wb = (!grid.periodic(2) && k == 0) ? 0.0 : v.x[k - 1][j][i][2];
-        const double wt = (!grid.periodic(2) && k == N[2] - 1) ? 0.0 : v.x[k][j][i][2];
+        const double wb = (!v.per[2] && k == 0) ? 0.0 : v.u(2, i, j, k - 1);
+        const double wt = (!v.per[2] && k == N[2] - 1) ? 0.0 : v.u(2, i, j, k);
         u[k][j][i][2] = 0.5 * (wb + wt);
-        p[k][j][i] = v.x[k][j][i][3];
+        p[k][j][i] = v.u(3, i, j, k);
         n[k][j][i] = nc;
       }
   DMDAVecRestoreArrayDOF(dm3, velocity, &u);
