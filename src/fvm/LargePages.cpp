@@ -16,8 +16,10 @@ extern "C" PetscErrorCode PetscReallocAlign(size_t, int, const char[], const cha
 
 namespace fvm {
 namespace {
+std::size_t alignedThreshold = kHugePage; // raised by useLargePagesForHeap
+
 PetscErrorCode mallocLarge(size_t mem, PetscBool clear, int line, const char func[], const char file[], void **result) {
-  if (mem >= kHugePage) {
+  if (mem >= alignedThreshold) {
     if ((*result = allocateHugeAligned(mem))) {
       if (clear) std::memset(*result, 0, mem);
       return 0;
@@ -26,6 +28,8 @@ PetscErrorCode mallocLarge(size_t mem, PetscBool clear, int line, const char fun
   return PetscMallocAlign(mem, clear, line, func, file, result);
 }
 } // namespace
+
+std::size_t hugeAlignedThreshold() { return alignedThreshold; }
 
 void useLargePagesForPetsc() {
   // posix_memalign'd blocks are released by free(), as PetscFreeAlign does, so blocks
@@ -58,6 +62,7 @@ void useLargePagesForHeap(MPI_Comm comm) {
   const std::uintptr_t hi = (reinterpret_cast<std::uintptr_t>(block) + reserve) / kHugePage * kHugePage;
   madvise(reinterpret_cast<void *>(lo), hi - lo, MADV_HUGEPAGE); // advice only
   std::free(block); // back to the heap's top, where later allocations are carved from
+  alignedThreshold = std::size_t(32) << 20;
 #else
   (void)ranksOnNode;
 #endif

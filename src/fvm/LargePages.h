@@ -1,12 +1,13 @@
 #pragma once
-// Big blocks (2 MiB or more) 2 MiB aligned and marked MADV_HUGEPAGE, so the kernel
-// backs them with transparent huge pages where it can (THP "madvise" or "always"):
-// first touch then costs one fault per 2 MiB instead of one per 4 KiB. On the
-// benchmark VM a 4 KiB fault costs about 12 us (3 ms per MB touched), and bench C
-// touches about 400 MB. Elsewhere it is harmless: with THP off the advice is ignored.
-// Users: LargePageVector for the assembler's arrays (matrix values and columns, the
-// stored Fixed part, term slots) and the Brinkman Schur block's rows, and PETSc's own
-// allocations (vectors, Krylov bases) through useLargePagesForPetsc().
+// Memory in transparent huge pages where the kernel allows it (THP "madvise" or
+// "always"): first touch then costs one fault per 2 MiB instead of one per 4 KiB. On
+// the benchmark VM a 4 KiB fault costs about 12 us (3 ms per MB touched), and bench C
+// touches about 400 MB; clearing fresh memory is the rest of the cost, so what is
+// touched is kept packed. Elsewhere it is harmless: with THP off the advice is ignored.
+// Two layers: the heap itself (useLargePagesForHeap), and big blocks 2 MiB aligned and
+// advised on their own (allocateHugeAligned, above hugeAlignedThreshold()). Users of
+// the second: LargePageVector for the assembler's arrays and the Brinkman Schur
+// block's rows, and PETSc's own allocations through useLargePagesForPetsc().
 #include <cstddef>
 #include <cstdlib>
 #include <mpi.h>
@@ -43,21 +44,24 @@ void useLargePagesForPetsc();
 // malloc) it changes nothing; results never depend on it.
 void useLargePagesForHeap(MPI_Comm comm);
 
+// Smallest block given its own 2 MiB-aligned, advised allocation: 2 MiB, and 32 MiB
+// once useLargePagesForHeap has advised the heap (below that, glibc then serves blocks
+// from huge pages already, packed: no rounding up to 2 MiB, which cost about 0.9 MB of
+// touched memory per 5 MB vector on bench C).
+std::size_t hugeAlignedThreshold();
+
 template <class T> struct LargePageAllocator {
   using value_type = T;
   LargePageAllocator() = default;
   template <class U> LargePageAllocator(const LargePageAllocator<U> &) {}
+  // Both kinds of block are released by free(), so the threshold may change in between.
   T *allocate(std::size_t n) {
     const std::size_t bytes = n * sizeof(T);
-    if (bytes < kHugePage) return static_cast<T *>(::operator new(bytes));
-    void *p = allocateHugeAligned(bytes);
+    void *p = bytes < hugeAlignedThreshold() ? std::malloc(bytes ? bytes : 1) : allocateHugeAligned(bytes);
     if (!p) throw std::bad_alloc();
     return static_cast<T *>(p);
   }
-  void deallocate(T *p, std::size_t n) {
-    if (n * sizeof(T) < kHugePage) ::operator delete(p);
-    else std::free(p);
-  }
+  void deallocate(T *p, std::size_t) { std::free(p); }
   template <class U> bool operator==(const LargePageAllocator<U> &) const { return true; }
   template <class U> bool operator!=(const LargePageAllocator<U> &) const { return false; }
 };
