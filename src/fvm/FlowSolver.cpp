@@ -156,26 +156,63 @@ double FlowSolver::cflStep(double dtMax) const {
   return rate > 0 ? std::min(dtMax, set_.cfl / rate) : dtMax;
 }
 
+// Read straight from the AIJ arrays where A is AIJ: MatGetRow merges an MPIAIJ row's
+// two blocks and copies it, 14-16 ms on bench C's 480,000 velocity rows.
 double FlowSolver::velocityOffDiagonalRatio() const {
+  struct Csr {
+    Mat m = nullptr;
+    const PetscInt *ia = nullptr, *ja = nullptr;
+    const PetscScalar *aa = nullptr;
+  } block[2];
+  const PetscInt *garray = nullptr; // global column of each off-diagonal-block column
+  PetscBool mpi, seq;
+  PetscObjectBaseTypeCompare((PetscObject)A_, MATMPIAIJ, &mpi);
+  PetscObjectBaseTypeCompare((PetscObject)A_, MATSEQAIJ, &seq);
+  if (mpi) MatMPIAIJGetSeqAIJ(A_, &block[0].m, &block[1].m, &garray);
+  else if (seq) block[0].m = A_;
+  for (auto &b : block)
+    if (b.m) {
+      PetscInt n;
+      PetscBool done;
+      MatGetRowIJ(b.m, 0, PETSC_FALSE, PETSC_FALSE, &n, &b.ia, &b.ja, &done);
+      MatSeqAIJGetArrayRead(b.m, &b.aa);
+    }
+  PetscInt rstart;
+  MatGetOwnershipRange(A_, &rstart, nullptr);
+  auto velocity = [](PetscInt col) { return col % 4 != 3; }; // not a pressure column
   const PetscInt *rows;
   PetscInt n;
   ISGetLocalSize(asm_.velocityRows(), &n);
   ISGetIndices(asm_.velocityRows(), &rows);
   double worst = 0;
   for (PetscInt r = 0; r < n; ++r) {
-    PetscInt nc;
-    const PetscInt *cols;
-    const PetscScalar *vals;
-    MatGetRow(A_, rows[r], &nc, &cols, &vals);
     double diag = 0, off = 0;
-    for (PetscInt e = 0; e < nc; ++e) {
-      if (cols[e] % 4 == 3) continue; // a pressure column: not in the velocity block
-      (cols[e] == rows[r] ? diag : off) += std::fabs(vals[e]);
+    auto add = [&](PetscInt col, PetscScalar v) {
+      if (velocity(col)) (col == rows[r] ? diag : off) += std::fabs(v);
+    };
+    if (block[0].m) {
+      const PetscInt lr = rows[r] - rstart; // the diagonal block's columns start at rstart too
+      for (PetscInt e = block[0].ia[lr]; e < block[0].ia[lr + 1]; ++e) add(block[0].ja[e] + rstart, block[0].aa[e]);
+      if (block[1].m)
+        for (PetscInt e = block[1].ia[lr]; e < block[1].ia[lr + 1]; ++e) add(garray[block[1].ja[e]], block[1].aa[e]);
+    } else {
+      PetscInt nc;
+      const PetscInt *cols;
+      const PetscScalar *vals;
+      MatGetRow(A_, rows[r], &nc, &cols, &vals);
+      for (PetscInt e = 0; e < nc; ++e) add(cols[e], vals[e]);
+      MatRestoreRow(A_, rows[r], &nc, &cols, &vals);
     }
-    MatRestoreRow(A_, rows[r], &nc, &cols, &vals);
     worst = std::max(worst, diag > 0 ? off / diag : 1e300);
   }
   ISRestoreIndices(asm_.velocityRows(), &rows);
+  for (auto &b : block)
+    if (b.m) {
+      PetscInt nr;
+      PetscBool done;
+      MatSeqAIJRestoreArrayRead(b.m, &b.aa);
+      MatRestoreRowIJ(b.m, 0, PETSC_FALSE, PETSC_FALSE, &nr, &b.ia, &b.ja, &done);
+    }
   double all = worst;
   MPI_Allreduce(&worst, &all, 1, MPI_DOUBLE, MPI_MAX, grid_.decomposition().comm());
   return all;
