@@ -1,6 +1,7 @@
 #include "fvm/LargePages.h"
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <petscsys.h>
 #include <unistd.h>
@@ -47,6 +48,14 @@ void useLargePagesForHeap(MPI_Comm comm) {
   MPI_Comm_size(node, &ranksOnNode);
   MPI_Comm_free(&node);
 #if defined(__GLIBC__)
+  // Under strict overcommit accounting (mode 2) address space is charged as if used:
+  // a reserve would take commit charge the run and its neighbours need.
+  if (FILE *f = std::fopen("/proc/sys/vm/overcommit_memory", "r")) {
+    int mode = 0;
+    const bool strict = std::fscanf(f, "%d", &mode) == 1 && mode == 2;
+    std::fclose(f);
+    if (strict) return;
+  }
   const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGESIZE);
   if (pages <= 0 || pageSize <= 0) return;
   const std::size_t share = std::size_t(pages) * std::size_t(pageSize) / 2 / std::size_t(ranksOnNode);

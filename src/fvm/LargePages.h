@@ -40,8 +40,8 @@ void useLargePagesForPetsc();
 // touched, so nothing becomes resident) and advises it MADV_HUGEPAGE, so what malloc
 // carves from it later comes in 2 MiB pages. It also turns off trimming, so memory
 // freed and allocated again is not faulted in again. Call right after PetscInitialize
-// (collective on comm). Where the reserve cannot be had (a data-size limit, another
-// malloc) it changes nothing; results never depend on it.
+// (collective on comm). Where the reserve cannot be had (a data-size limit, strict
+// overcommit accounting, another malloc) it changes nothing; results never depend on it.
 void useLargePagesForHeap(MPI_Comm comm);
 
 // Smallest block given its own 2 MiB-aligned, advised allocation: 2 MiB, and 32 MiB
