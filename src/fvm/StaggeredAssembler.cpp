@@ -384,19 +384,6 @@ StaggeredAssembler::~StaggeredAssembler() {
 }
 
 namespace {
-// Owned offset (global row - first owned row) of a local (ghosted) row index.
-struct OwnedOffset {
-  PetscInt gs[3], gm[3], os[3], om[3];
-  explicit OwnedOffset(DM dm) {
-    DMDAGetGhostCorners(dm, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
-    DMDAGetCorners(dm, &os[0], &os[1], &os[2], &om[0], &om[1], &om[2]);
-  }
-  PetscInt operator()(PetscInt lrow, int comp) const {
-    const PetscInt cell = lrow / 4;
-    const PetscInt i = cell % gm[0] + gs[0], j = (cell / gm[0]) % gm[1] + gs[1], k = cell / (gm[0] * gm[1]) + gs[2];
-    return (((k - os[2]) * om[1] + (j - os[1])) * om[0] + (i - os[0])) * 4 + comp;
-  }
-};
 
 
 // One row's values from its terms, the same way at the first assembly and every later
@@ -431,12 +418,10 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
   struct Writer {
     Mat A;
     PetscScalar *b;
-    OwnedOffset offset;
     StaggeredAssembler &self;
     bool refresh;
     std::vector<PetscScalar> vals;
-    void row(PetscInt lrow, int comp, Row &r) {
-      const PetscInt off = offset(lrow, comp);
+    void row(PetscInt off, Row &r) {
       const PetscInt np = self.patternStart_[off + 1] - self.patternStart_[off];
       PetscScalar *fixed = self.fixedVals_.data() + self.fixedStart_[off];
       const unsigned char *slot[2] = {self.slot_[0].data() + self.slotStart_[0][off],
@@ -451,16 +436,15 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
       sumRow(r, slot, count, refresh, fixed, np, vals.data());
       MatSetValuesRow(A, self.rowStart_ + off, vals.data());
     }
-    void row(PetscInt lrow, int comp, const DenseRow &r) {
+    void row(PetscInt off, const DenseRow &r) {
       if (!refresh && !r.variable) return; // A and b still hold it
-      const PetscInt off = offset(lrow, comp);
       const PetscInt np = self.patternStart_[off + 1] - self.patternStart_[off];
       if (np != r.n) throw std::logic_error("StaggeredAssembler: an interior row emitted other terms than its pattern");
       b[off] = r.rhsFixed + r.rhsVariable; // its Fixed part is always emitted (interiorCellRows)
       if (!refresh && !r.variableMatrix) return;
       MatSetValuesRow(A, self.rowStart_ + off, r.vals);
     }
-  } w{A, nullptr, OwnedOffset(grid_.dm()), *this, refreshFixed, {}};
+  } w{A, nullptr, *this, refreshFixed, {}};
   VecGetArray(b, &w.b);
   emit(w, s, refreshFixed ? kEmitAll : kEmitVariable);
   VecRestoreArray(b, &w.b);
@@ -506,15 +490,13 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
   struct Recorder {
     const PetscInt *globalOf;
     PetscScalar *b;
-    OwnedOffset offset;
     StaggeredAssembler &self;
     bool split;
     PetscInt cstart, cend; // owned columns
     std::vector<PetscInt> raw, g;
     std::vector<PetscScalar> all; // the row's values, all parts, in column order
     PetscInt next = 0; // rows arrive in owned (global) order
-    void row(PetscInt lrow, int comp, Row &r) {
-      const PetscInt off = offset(lrow, comp);
+    void row(PetscInt off, Row &r) {
       if (off != next++) throw std::logic_error("StaggeredAssembler: rows not emitted in owned order");
       raw.resize(r.cols.size());
       for (size_t t = 0; t < raw.size(); ++t) raw[t] = globalOf[r.cols[t]];
@@ -542,8 +524,7 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       store(off, r.rhs[kFixedPart], r.rhs[kVariablePart]);
     }
     // An interior row: its columns are the template's, already in global order.
-    void row(PetscInt lrow, int comp, const DenseRow &r) {
-      const PetscInt off = offset(lrow, comp);
+    void row(PetscInt off, const DenseRow &r) {
       if (off != next++) throw std::logic_error("StaggeredAssembler: rows not emitted in owned order");
       g.resize(r.n);
       for (int t = 0; t < r.n; ++t) g[t] = globalOf[r.cols[t]];
@@ -573,7 +554,7 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       }
       for (int p = 0; p < 2; ++p) self.matI_[p][off + 1] = (PetscInt)self.matJ_[p].size();
     }
-  } rec{globalOf, nullptr, OwnedOffset(grid_.dm()), *this, split, rowStart_, rowStart_ + nloc, {}, {}, {}};
+  } rec{globalOf, nullptr, *this, split, rowStart_, rowStart_ + nloc, {}, {}, {}};
   VecGetArray(b, &rec.b);
   emit(rec, s, kEmitAll);
   VecRestoreArray(b, &rec.b);
@@ -605,10 +586,13 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
   const InteriorTemplate T(S.gm);
   DenseRow dense[4];
   interiorRows_ = 0;
-
+  // Cells in owned order, so a row's owned offset (global row - first owned row) is
+  // ownedCell * 4 + component: no division to recover it from the ghosted index.
+  PetscInt ownedCell = -1;
   for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
     for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
       for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i) {
+        ++ownedCell;
         const PetscInt cell[3] = {i, j, k};
         const PetscInt lcell = S.cellLocal(cell);
         const unsigned interior = interiorKernel_ ? S.interior(cell) : 0;
@@ -617,7 +601,7 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
         for (int c = 0; c < 3; ++c) {
           const PetscInt lrow = lcell * 4 + c;
           if (interior >> c & 1) {
-            sink.row(lrow, c, dense[c]);
+            sink.row(ownedCell * 4 + c, dense[c]);
             ++interiorRows_;
             continue;
           }
@@ -625,7 +609,7 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
           const PetscInt f = cell[c] + 1;
           if (c != 0 && !S.per[c] && f == S.N[c]) { // wall-normal dummy
             if (fixedPart) r.addCol(lrow, dummyDiag);
-            sink.row(lrow, c, r);
+            sink.row(ownedCell * 4 + c, r);
             continue;
           }
           const bool half = (c == 0 && f == S.N[0]); // outlet face: half control volume
@@ -745,12 +729,12 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
             r.addRhs(vol * rho * S.faceAvg(c, p, kNOld) * S.value(S.old, self) / s.dt);
             r.part = kFixedPart;
           }
-          sink.row(lrow, c, r);
+          sink.row(ownedCell * 4 + c, r);
         }
         // ---- continuity: -div(n u) = -q, weighted by continuityScale
         const PetscInt prow = lcell * 4 + 3;
         if (interior >> 3 & 1) {
-          sink.row(prow, 3, dense[3]);
+          sink.row(ownedCell * 4 + 3, dense[3]);
           ++interiorRows_;
           continue;
         }
@@ -767,7 +751,7 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
           r.addCol(prow, 0.0); // keep the diagonal in the pattern (fieldsplit, ILU)
           r.addRhs(-sc * S.medium(cell, kMassSource));
         }
-        sink.row(prow, 3, r);
+        sink.row(ownedCell * 4 + 3, r);
       }
   VecRestoreArrayRead(s.mediumLocal, &S.med);
   if (s.iterateLocal) VecRestoreArrayRead(s.iterateLocal, &S.it);
