@@ -42,6 +42,9 @@ void useLargePagesForPetsc() {
 }
 
 void useLargePagesForHeap(MPI_Comm comm) {
+  static bool called = false; // one reserve per process; the same answer on every rank
+  if (called) return;
+  called = true;
   MPI_Comm node;
   MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
   int ranksOnNode = 1;
