@@ -32,8 +32,9 @@ Grid::Grid(MPI_Comm comm, const GridSpec &spec, PetscInt dof) : spec_(spec) {
                                      l[2], &da_);
   if (!ierr) ierr = DMSetUp(da_);
   if (ierr) throw std::runtime_error("could not create the fluid DMDA (check -da_grid_* against -da_processors_*)");
-  DMDASetUniformCoordinates(da_, 0.5 * h(0), spec.length[0] - 0.5 * h(0), 0.5 * h(1), spec.length[1] - 0.5 * h(1),
-                            0.5 * h(2), spec.length[2] - 0.5 * h(2));
+  // No DMDA coordinates: nothing reads them (cell centres come from the spec, the XDMF
+  // file gives origin and spacing), and they cost a dof-3 DMDA and vector (7 MB and
+  // 5-8 ms on bench C).
   PetscInt xs, ys, zs, xm, ym, zm;
   DMDAGetCorners(da_, &xs, &ys, &zs, &xm, &ym, &zm);
   start_ = {(int)xs, (int)ys, (int)zs};
