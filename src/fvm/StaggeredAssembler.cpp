@@ -384,8 +384,6 @@ StaggeredAssembler::~StaggeredAssembler() {
 }
 
 namespace {
-
-
 // One row's values from its terms, the same way at the first assembly and every later
 // one: with refresh, the Fixed terms are summed afresh into `fixed` (the row's stored
 // Fixed values, np of them); out = fixed + the Variable terms. slot[p] lists the
