@@ -1,4 +1,5 @@
 #include "fvm/FlowDiagnostics.h"
+#include "mesh/GhostedCells.h"
 #include <cmath>
 
 namespace fvm {
@@ -23,21 +24,14 @@ double inletPressure(const std::vector<double> &m) {
 }
 
 namespace {
-// Ghosted access to the state and the medium with the same clamping rules as the
-// operator. Flat arrays with the ghost corners (the medium's DMDA has the grid's): the
-// 4-d pointer arrays cost three dependent loads per value and 1.4 MB each to set up.
-struct View {
+// Ghosted access to the state and the medium with the operator's indexing and clamping
+// (mesh::GhostedCells; the medium's DMDA has the grid's layout). Flat arrays: the 4-d
+// pointer arrays cost three dependent loads per value and 1.4 MB each to set up.
+struct View : mesh::GhostedCells {
   const mesh::Grid &g;
   Vec sl = nullptr, ml = nullptr;
   const PetscScalar *x = nullptr, *m = nullptr;
-  PetscInt N[3], gs[3], gm[3];
-  bool per[3]; // Grid::periodic is out of line: asked once, not per face
-  View(const mesh::Grid &grid, const Medium &medium, Vec state) : g(grid) {
-    for (int d = 0; d < 3; ++d) {
-      N[d] = g.cells()[d];
-      per[d] = g.periodic(d);
-    }
-    DMDAGetGhostCorners(g.dm(), &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
+  View(const mesh::Grid &grid, const Medium &medium, Vec state) : mesh::GhostedCells(grid), g(grid) {
     DMGetLocalVector(g.dm(), &sl);
     DMGlobalToLocal(g.dm(), state, INSERT_VALUES, sl);
     ml = medium.ghosted();
@@ -49,16 +43,14 @@ struct View {
     VecRestoreArrayRead(ml, &m);
     DMRestoreLocalVector(g.dm(), &sl);
   }
-  PetscInt cell(PetscInt i, PetscInt j, PetscInt k) const {
-    return ((k - gs[2]) * gm[1] + (j - gs[1])) * gm[0] + (i - gs[0]);
-  }
   // Unknown d (0-2 face velocities, 3 pressure) of cell (i,j,k), which may be a ghost.
-  double u(int d, PetscInt i, PetscInt j, PetscInt k) const { return x[cell(i, j, k) * 4 + d]; }
-  double medium(int comp, PetscInt i, PetscInt j, PetscInt k) const { return m[cell(i, j, k) * kMediumDof + comp]; }
+  double u(int d, PetscInt i, PetscInt j, PetscInt k) const { return x[cellLocal(i, j, k) * 4 + d]; }
+  double medium(int comp, PetscInt i, PetscInt j, PetscInt k) const {
+    return m[cellLocal(i, j, k) * kMediumDof + comp];
+  }
   double n(PetscInt i, PetscInt j, PetscInt k) const {
     PetscInt c[3] = {i, j, k};
-    for (int d = 0; d < 3; ++d)
-      if (!per[d]) c[d] = std::min(std::max(c[d], (PetscInt)0), N[d] - 1);
+    clampCell(c);
     return medium(kN, c[0], c[1], c[2]);
   }
   // Superficial flux density n u on the +d face of cell (i,j,k) (m/s).
@@ -87,7 +79,7 @@ double maxDivergence(const StaggeredAssembler &asmb, const mesh::Grid &grid, con
         if (i > 0 && i + 1 < v.N[0] && j > 0 && j + 1 < v.N[1] && k > 0 && k + 1 < v.N[2]) {
           // Away from every side no face is known and no neighbour is clamped: faceFlux's
           // arithmetic on direct offsets (same operations, same order).
-          const PetscInt lc = v.cell(i, j, k);
+          const PetscInt lc = v.cellLocal(i, j, k);
           const PetscScalar *n = v.m + lc * kMediumDof + kN, *x = v.x + lc * 4;
           const double n0 = n[0];
           div = (0.5 * (n0 + n[sx]) * x[0] - 0.5 * (n[-sx] + n0) * x[-4]) / h[0] +

@@ -1,4 +1,5 @@
 #include "fvm/StaggeredAssembler.h"
+#include "mesh/GhostedCells.h"
 #include "fvm/Medium.h"
 #include <algorithm>
 #include <cmath>
@@ -53,30 +54,23 @@ struct Row {
   }
 };
 
-// Everything the discrete operator reads, with index helpers on the ghosted layout.
-struct Stencil {
+// Everything the discrete operator reads, with index helpers on the ghosted layout
+// (mesh::GhostedCells: N, per, gs, gm, cellLocal, clampCell).
+struct Stencil : mesh::GhostedCells {
   const mesh::Grid &g;
   const StaggeredAssembler &asmb;
-  PetscInt N[3];
   double h[3];
-  bool per[3];
   mesh::SideKind kind[3];
-  PetscInt gs[3], gm[3], os[3], om[3];
+  PetscInt os[3], om[3];
   const PetscScalar *med = nullptr; // ghosted medium, kMediumDof per cell
   const PetscScalar *it = nullptr;  // ghosted iterate (may be null)
   const PetscScalar *old = nullptr; // ghosted old state (may be null)
 
-  Stencil(const mesh::Grid &grid, const StaggeredAssembler &a) : g(grid), asmb(a) {
+  Stencil(const mesh::Grid &grid, const StaggeredAssembler &a) : mesh::GhostedCells(grid), g(grid), asmb(a) {
     for (int d = 0; d < 3; ++d) {
-      N[d] = g.cells()[d];
       h[d] = g.h(d);
-      per[d] = g.periodic(d);
       kind[d] = d == 0 ? mesh::SideKind::Wall : g.side(d);
     }
-    PetscInt xs, ys, zs, xm, ym, zm;
-    DMDAGetGhostCorners(g.dm(), &xs, &ys, &zs, &xm, &ym, &zm);
-    gs[0] = xs, gs[1] = ys, gs[2] = zs;
-    gm[0] = xm, gm[1] = ym, gm[2] = zm;
     DMDAGetCorners(g.dm(), &os[0], &os[1], &os[2], &om[0], &om[1], &om[2]);
   }
   // Which of the cell's rows (bit c: momentum c, bit 3: continuity) meet no boundary
@@ -90,14 +84,6 @@ struct Stencil {
     for (int d = 1; d < 3; ++d)
       if (!per[d] && c[d] + 2 >= N[d]) mask &= ~(1u << d);
     return mask;
-  }
-  PetscInt cellLocal(const PetscInt c[3]) const {
-    return ((c[2] - gs[2]) * gm[1] + (c[1] - gs[1])) * gm[0] + (c[0] - gs[0]);
-  }
-  // Cell index for reading cell data: wrap is done by the ghosted layout, clamp at non-periodic sides.
-  void clampCell(PetscInt c[3]) const {
-    for (int d = 0; d < 3; ++d)
-      if (!per[d]) c[d] = std::min(std::max(c[d], (PetscInt)0), N[d] - 1);
   }
   double medium(PetscInt i, PetscInt j, PetscInt k, int comp) const {
     PetscInt c[3] = {i, j, k};
