@@ -40,7 +40,9 @@ int main(int argc, char **argv) {
     fvm::FluidProperties fluid; // water, convection on (hybrid)
     fvm::FlowBoundary bc;
     bc.inletSuperficial = [U](double, double) { return U; };
-    fvm::StaggeredAssembler asmb(grid, fluid, bc);
+    PetscBool kernel = PETSC_TRUE;
+    PetscOptionsGetBool(nullptr, nullptr, "-interior_kernel", &kernel, nullptr);
+    fvm::StaggeredAssembler asmb(grid, fluid, bc, kernel);
     Vec medLocal = medium.ghosted(), state, stateLocal, b;
     DMCreateGlobalVector(grid.dm(), &state);
     DMCreateLocalVector(grid.dm(), &stateLocal);
