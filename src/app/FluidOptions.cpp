@@ -81,6 +81,10 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
   solver.picardLinearRtol = opt.real("-flow_picard_linear_rtol", 1e-3, "",
                                      "steady solve: residual reduction asked of each inexact linear solve", 0, 1, true);
   solver.picardMaxIt = opt.integer("-flow_picard_max_it", 50, "steady solve: Picard iteration cap", 1);
+  solver.darcyStart = opt.text("-flow_start", "darcy",
+                               "steady solve from rest: start from the medium's Darcy state (pressure from the "
+                               "Darcy equation, velocities from Darcy's law; potential flow in clear fluid) or from rest",
+                               {"darcy", "rest"}) == "darcy";
   solver.cfl = opt.real("-flow_cfl", 0.5, "", "transient solve: time step = cfl * min(h/|u|)", 0, 10, true);
   const std::string schur =
       opt.text("-flow_schur", "brinkman", "Schur complement preconditioner", {"brinkman", "selfp"});

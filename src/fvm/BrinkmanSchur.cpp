@@ -8,7 +8,8 @@
 namespace fvm {
 
 BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &fluid, double pfmgContrast)
-    : grid_(grid), fluid_(fluid), pfmgContrast_(pfmgContrast) {
+    : grid_(grid), fluid_(fluid), eps_(fluid.viscosity / (grid.spec().length[0] * grid.spec().length[0])),
+      pfmgContrast_(pfmgContrast) {
   dm1_ = grid.createCompatible(1);
   DMDASetInterpolationType(dm1_, DMDA_Q0); // cell-centred hierarchy for geometric MG
   DMSetMatType(dm1_, MATAIJ);
@@ -144,10 +145,18 @@ BrinkmanSchur::~BrinkmanSchur() {
   DMDestroy(&dmStar_);
 }
 
+double BrinkmanSchur::mobility(double n1, double n2, double r1, double r2, double dt) const {
+  const double n = 0.5 * (n1 + n2), rho = fluid_.density;
+  // same face exchange coefficient as the operator (series resistance beta/n^2)
+  double b = n * n * 0.5 * (r1 + r2);
+  if (dt > 0) b += rho * n / dt;
+  b += convRate_ * rho * n; // Oseen: convection acts like a reaction rho n |u| k (FlowSolver::oseenRate)
+  return n * n / (b + eps_);
+}
+
 void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   const auto N = grid_.cells();
-  const double mu = fluid_.viscosity, rho = fluid_.density;
-  const double eps = mu / (grid_.spec().length[0] * grid_.spec().length[0]);
+  const double mu = fluid_.viscosity;
   // Per ghosted cell (the medium's layout is dm1_'s with kMediumDof): porosity, beta and
   // the series resistance beta/n^2, so each face costs one division.
   PetscInt gs[3], gm[3];
@@ -169,14 +178,7 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
     VecRestoreArrayRead(mediumLocal, &mv);
   }
   auto local = [&](const PetscInt q[3]) { return ((q[2] - gs[2]) * gm[1] + (q[1] - gs[1])) * gm[0] + (q[0] - gs[0]); };
-  auto weight = [&](PetscInt a, PetscInt b2) { // face between ghosted cells a and b2
-    const double n1 = por[a], n2 = por[b2], n = 0.5 * (n1 + n2);
-    // same face exchange coefficient as the operator (series resistance beta/n^2)
-    double b = n * n * 0.5 * (res[a] + res[b2]);
-    if (dt > 0) b += rho * n / dt;
-    b += convRate_ * rho * n; // Oseen: convection acts like a reaction rho n |u| k (FlowSolver::oseenRate)
-    return n * n / (b + eps);
-  };
+  auto weight = [&](PetscInt a, PetscInt b2) { return mobility(por[a], por[b2], res[a], res[b2], dt); };
   // Rows in owned (global) order, columns global and sorted: the first update creates
   // L's storage from them (no insertion); later ones overwrite the same pattern.
   ISLocalToGlobalMapping l2g;

@@ -37,6 +37,11 @@ public:
   // z = S^-1 r for r, z on the pressure unknowns (one per cell).
   PetscErrorCode applyInverse(Vec r, Vec z);
   Mat operatorL() const { return L_; }
+  // L's coefficient n_f^2 / (n_f^2 (r1 + r2)/2 + rho n_f/dt + rho n_f |u| k + eps) on the
+  // face between cells of porosity n1, n2 and series resistance r = beta/n^2
+  // (n_f = (n1 + n2)/2; dt = 0: steady): the face's superficial velocity per
+  // pressure gradient in the Darcy limit.
+  double mobility(double n1, double n2, double r1, double r2, double dt) const;
   // The inner PC type chosen at the first update ("" before it), and the coefficient
   // contrast measured for the choice.
   const std::string &innerPreconditioner() const { return innerPc_; }
@@ -55,6 +60,7 @@ private:
   Vec diag_ = nullptr, tmp_ = nullptr, scale_ = nullptr, unscaled_ = nullptr; // scale_: continuityScale per cell
   KSP inner_ = nullptr;
   double convRate_ = 0;
+  double eps_; // mu / Lx^2: keeps L regular in clear fluid
   double pfmgContrast_ = 10, contrast_ = -1;
   bool structuredAllowed_ = true;
   std::string innerPc_;

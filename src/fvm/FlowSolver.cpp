@@ -1,4 +1,5 @@
 #include "fvm/FlowSolver.h"
+#include "fvm/DarcyStart.h"
 #include "fvm/SchurUpperJacobi.h"
 #include <petsc/private/petscimpl.h> // PetscObjectStateGet: public in later PETSc, private header in 3.18
 #include <algorithm>
@@ -10,13 +11,14 @@
 namespace fvm {
 namespace {
 struct Events {
-  PetscLogEvent assemble, create, schur;
+  PetscLogEvent assemble, create, schur, darcy;
   Events() {
     PetscClassId id;
     PetscClassIdRegister("fibreperm flow", &id);
     PetscLogEventRegister("FlowAssemble", id, &assemble);
     PetscLogEventRegister("FlowCreateMatrix", id, &create);
     PetscLogEventRegister("FlowSchurUpdate", id, &schur);
+    PetscLogEventRegister("FlowDarcyStart", id, &darcy);
   }
 };
 const Events &events() {
@@ -70,6 +72,9 @@ FlowSolver::FlowSolver(const mesh::Grid &grid, const FluidProperties &fluid, con
   VecSet(x_, 0.0);
   if (settings.brinkmanSchur) schur_ = std::make_unique<BrinkmanSchur>(grid, fluid, settings.pfmgContrast);
   configureKsp();
+  if (settings.darcyStart)
+    darcy_ = std::make_unique<DarcyStart>(grid, asm_, settings.pfmgContrast,
+                                          std::max(settings.linearRtol, settings.picardRtol), settings.linearMaxIt);
 }
 
 FlowSolver::~FlowSolver() {
@@ -265,12 +270,15 @@ void FlowSolver::setupKsp(double dt) {
   PetscObjectState as;
   PetscObjectStateGet((PetscObject)A_, &as);
   if (kspReady_ && as == setupMatrix_ && dt == setupDt_) return; // nothing changed since the last set-up
+  // Built for this dt and not used yet (prepare, then a steady solve from the Darcy start).
+  const bool unused = kspReady_ && lastIts_ < 0 && dt == setupDt_;
   setupMatrix_ = as;
   setupDt_ = dt;
   KSPSetOperators(ksp_, A_, A_);
   // Keep the preconditioner across Picard iterations and time steps while it
   // still works (operators change little); rebuild when iterations grow.
-  const bool reuse = kspReady_ && set_.reusePreconditioner && lastIts_ >= 0 && lastIts_ <= 2 * itsAtRebuild_ + 5;
+  const bool reuse =
+      kspReady_ && set_.reusePreconditioner && (unused || (lastIts_ >= 0 && lastIts_ <= 2 * itsAtRebuild_ + 5));
   KSPSetReusePreconditioner(ksp_, reuse ? PETSC_TRUE : PETSC_FALSE);
   if (reuse) return;
   itsAtRebuild_ = -1;
@@ -424,6 +432,22 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
     DMGlobalToLocal(grid_.dm(), x_, INSERT_VALUES, oldLocal_);
   }
   const bool linear = !(asm_.fluid().convection && asm_.fluid().density > 0) && !update_;
+  if (dt == 0 && set_.darcyStart) {
+    PetscReal xmax;
+    VecNorm(x_, NORM_INFINITY, &xmax);
+    if (xmax == 0) { // from rest: start from the medium's Darcy state instead
+      const bool prepared = A_ && stampOf(x_) == assembledState_;
+      PetscLogEventBegin(events().darcy, 0, 0, 0, 0);
+      const DarcyStart::Result d = darcy_->compute(medium.ghosted(), x_);
+      PetscLogEventEnd(events().darcy, 0, 0, 0, 0);
+      rep.darcyStartIterations = d.converged ? d.iterations : -1; // not converged: still at rest
+      // The first solve keeps the assembly prepare() made at rest (convection linearised
+      // about the inlet's plug flow) and its preconditioner, with the Darcy state as its
+      // initial guess: linearising about that instead would cost an assembly (bench C:
+      // 45 ms) for a step the Picard iteration corrects anyway.
+      if (prepared && d.converged) assembledState_ = stampOf(x_);
+    }
+  }
   double prevRes = -1;
   for (int it = 0;; ++it) {
     if (update_) update_(x_, medium);
@@ -483,6 +507,8 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
     if (!linear)
       KSPSetTolerances(ksp_, std::max(set_.linearRtol, set_.picardLinearRtol),
                        std::min(0.1, 0.5 * (1 - kappa)) * set_.picardRtol * bnorm, PETSC_DEFAULT, set_.linearMaxIt);
+    else if (dt == 0) // a linear steady solve ends at ||r|| <= rtol ||b||, also from a start close to it
+      KSPSetTolerances(ksp_, set_.linearRtol, set_.linearRtol * bnorm, PETSC_DEFAULT, set_.linearMaxIt);
     if (!linearSolve(rep)) return rep;
     KSPConvergedReason reason;
     KSPGetConvergedReason(ksp_, &reason);

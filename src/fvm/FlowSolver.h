@@ -42,6 +42,9 @@ struct SolverSettings {
   // With a point-Jacobi velocity block, apply the Schur upper factorisation directly
   // (SchurUpperJacobi: no sub-matrices) instead of through PCFIELDSPLIT.
   bool directSchur = true;
+  // A steady solve from rest starts from the medium's Darcy state (DarcyStart) instead of
+  // from rest.
+  bool darcyStart = true;
 };
 
 struct SolveReport {
@@ -50,6 +53,7 @@ struct SolveReport {
   int linearIterations = 0;    // summed over Picard iterations
   int lastLinearIterations = 0;
   double residual = 0;         // final relative nonlinear residual
+  int darcyStartIterations = -1; // pressure-solve iterations of the Darcy start; -1: none
   std::string reason;          // why it stopped if not converged
 };
 
@@ -151,6 +155,7 @@ private:
   KSP ksp_ = nullptr;
   std::unique_ptr<BrinkmanSchur> schur_;
   std::unique_ptr<class SchurUpperJacobi> shell_;
+  std::unique_ptr<class DarcyStart> darcy_; // with -flow_start darcy
   bool kspReady_ = false;
   int lastIts_ = -1, itsAtRebuild_ = -1, rebuilds_ = 0;
   std::string outerPc_; // -flow_pc_type (fieldsplit by default)

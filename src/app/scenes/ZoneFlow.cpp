@@ -82,6 +82,8 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
   auto rep = solver_->solveSteady(*medium_);
   PetscLogStagePop();
   solver_->setMonitor(nullptr); // it refers to this call's history and counters
+  if (rep.darcyStartIterations >= 0)
+    ctx.say("  started from the medium's Darcy state (%d pressure iterations; -flow_start)\n", rep.darcyStartIterations);
   if (!rep.converged) {
     failure = rep.reason;
     return false;
@@ -111,6 +113,7 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
       .set("inlet_pressure_Pa", fvm::inletPressure(pm))
       .set("picard_iterations", rep.picardIterations)
       .set("linear_iterations", rep.linearIterations)
+      .set("darcy_start_iterations", rep.darcyStartIterations)
       .set("velocity_preconditioner", solver_->velocityPreconditioner())
       .set("pressure_preconditioner", pressurePreconditioner(*solver_))
       .set("flow_residual", rep.residual)

@@ -1,0 +1,130 @@
+#include "fvm/DarcyStart.h"
+#include "fvm/BrinkmanSchur.h"
+#include "fvm/Medium.h"
+#include "mesh/GhostedCells.h"
+
+namespace fvm {
+
+DarcyStart::DarcyStart(const mesh::Grid &grid, const StaggeredAssembler &asmb, double pfmgContrast, double rtol,
+                       int maxIt)
+    : grid_(grid), asm_(asmb), pfmgContrast_(pfmgContrast) {
+  KSPCreate(grid_.decomposition().comm(), &ksp_);
+  KSPSetOptionsPrefix(ksp_, "darcy_");
+  KSPSetType(ksp_, KSPCG);
+  KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED);
+  KSPSetTolerances(ksp_, rtol, 0.0, PETSC_DEFAULT, maxIt);
+  KSPSetFromOptions(ksp_);
+}
+
+DarcyStart::~DarcyStart() { KSPDestroy(&ksp_); }
+
+DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state) const {
+  Result out;
+  // L without convection, steady, and the inner preconditioner the Schur block would choose.
+  BrinkmanSchur darcy(grid_, asm_.fluid(), pfmgContrast_);
+  darcy.allowStructured(true);
+  darcy.setConvectionRate(0.0);
+  darcy.update(mediumLocal, 0.0);
+  Mat L = darcy.operatorL();
+  Vec p, s;
+  MatCreateVecs(L, &p, &s);
+
+  const mesh::GhostedCells G(grid_);
+  const mesh::Int3 st = grid_.ownedStart(), cnt = grid_.ownedCount();
+  const double h[3] = {grid_.h(0), grid_.h(1), grid_.h(2)};
+  const FlowBoundary &bc = asm_.boundary();
+  const PetscScalar *med;
+  VecGetArrayRead(mediumLocal, &med);
+  auto n = [med](PetscInt lc) { return med[lc * kMediumDof + kN]; };
+  auto res = [med](PetscInt lc) { // series resistance beta/n^2, as BrinkmanSchur::update forms it
+    const double nc = med[lc * kMediumDof + kN];
+    return med[lc * kMediumDof + kBeta] / (nc * nc);
+  };
+  // Face coefficient between ghosted cells a and b (a == b: the outlet's half face).
+  auto w = [&](PetscInt a, PetscInt b) { return darcy.mobility(n(a), n(b), res(a), res(b), 0.0); };
+  const PetscInt nx = G.N[0];
+  {
+    // s: the cell's net outflow must equal q V; the inlet face brings U_inlet(y, z), the
+    // outlet face (p_out at h/2, as in L) adds 2 w p_out / h^2.
+    PetscScalar *sv;
+    VecGetArrayWrite(s, &sv);
+    PetscInt row = 0;
+    for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
+      for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
+        for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i, ++row) {
+          const PetscInt lc = G.cellLocal(i, j, k);
+          double v = med[lc * kMediumDof + kMassSource];
+          if (i == 0) v += bc.inletSuperficial(grid_.centre(1, j), grid_.centre(2, k)) / h[0];
+          if (i == nx - 1) v += 2 * w(lc, lc) * bc.outletPressure / (h[0] * h[0]);
+          sv[row] = v;
+        }
+    VecRestoreArrayWrite(s, &sv);
+  }
+  PC pc;
+  KSPGetPC(darcy.inner(), &pc);
+  KSPSetPC(ksp_, pc); // set up by update(); L has not changed since
+  KSPSetOperators(ksp_, L, L);
+  const PetscErrorCode ierr = KSPSolve(ksp_, s, p);
+  KSPConvergedReason reason = KSP_DIVERGED_PC_FAILED;
+  PetscInt its = 0;
+  if (!ierr) {
+    KSPGetConvergedReason(ksp_, &reason);
+    KSPGetIterationNumber(ksp_, &its);
+  }
+  KSPReset(ksp_); // lets go of L and the PC with the Schur block they belong to
+  out.iterations = (int)its;
+  out.converged = !ierr && reason > 0;
+  if (out.converged) {
+    // Pressure into the state, then every face velocity from it (neighbours' pressures
+    // ghosted): n_f u_f = -w_f (p_hi - p_lo) / h; the outlet face against p_out at h/2;
+    // wall-normal faces (the dummies) 0.
+    DM dm = grid_.dm();
+    VecSet(state, 0.0);
+    {
+      PetscScalar *x;
+      const PetscScalar *pv;
+      PetscInt np;
+      VecGetLocalSize(p, &np);
+      VecGetArray(state, &x);
+      VecGetArrayRead(p, &pv);
+      for (PetscInt c = 0; c < np; ++c) x[4 * c + 3] = pv[c];
+      VecRestoreArrayRead(p, &pv);
+      VecRestoreArray(state, &x);
+    }
+    Vec local;
+    DMGetLocalVector(dm, &local);
+    DMGlobalToLocal(dm, state, INSERT_VALUES, local);
+    const PetscScalar *xl;
+    PetscScalar *x;
+    VecGetArrayRead(local, &xl);
+    VecGetArray(state, &x);
+    PetscInt cell = 0;
+    for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
+      for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
+        for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i, ++cell) {
+          const PetscInt c3[3] = {i, j, k}, lc = G.cellLocal(c3);
+          const double pc = xl[lc * 4 + 3];
+          for (int c = 0; c < 3; ++c) {
+            double u = 0.0;
+            if (c3[c] + 1 < G.N[c] || G.per[c]) {
+              PetscInt q[3] = {i, j, k};
+              ++q[c]; // periodic: the ghosted layout wraps
+              const PetscInt lq = G.cellLocal(q);
+              u = -w(lc, lq) * (xl[lq * 4 + 3] - pc) / h[c] / (0.5 * (n(lc) + n(lq)));
+            } else if (c == 0) {
+              u = w(lc, lc) * (pc - bc.outletPressure) / (0.5 * h[0]) / n(lc);
+            }
+            x[4 * cell + c] = u;
+          }
+        }
+    VecRestoreArray(state, &x);
+    VecRestoreArrayRead(local, &xl);
+    DMRestoreLocalVector(dm, &local);
+  }
+  VecRestoreArrayRead(mediumLocal, &med);
+  VecDestroy(&p);
+  VecDestroy(&s);
+  return out;
+}
+
+} // namespace fvm
