@@ -281,6 +281,8 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
     MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY);
     MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY);
   }
+  builtRate_ = convRate_;
+  builtDt_ = dt;
   KSPSetOperators(inner_, L_, L_);
   // Set up now, not at the first application: PCMG reads its level options
   // (-pressure_mg_levels_*) here, before the run checks for unused options.

@@ -37,6 +37,9 @@ public:
   // z = S^-1 r for r, z on the pressure unknowns (one per cell).
   PetscErrorCode applyInverse(Vec r, Vec z);
   Mat operatorL() const { return L_; }
+  // L (and the inner preconditioner set up on it) is the Darcy operator: last updated
+  // steady and without the Oseen term.
+  bool holdsDarcyOperator() const { return L_ && builtRate_ == 0 && builtDt_ == 0; }
   // L's coefficient n_f^2 / (n_f^2 (r1 + r2)/2 + rho n_f/dt + rho n_f |u| k + eps) on the
   // face between cells of porosity n1, n2 and series resistance r = beta/n^2
   // (n_f = (n1 + n2)/2; dt = 0: steady): the face's superficial velocity per
@@ -61,6 +64,7 @@ private:
   KSP inner_ = nullptr;
   double convRate_ = 0;
   double eps_; // mu / Lx^2: keeps L regular in clear fluid
+  double builtRate_ = -1, builtDt_ = -1; // convRate_ and dt of the last update
   double pfmgContrast_ = 10, contrast_ = -1;
   bool structuredAllowed_ = true;
   std::string innerPc_;

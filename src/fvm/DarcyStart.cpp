@@ -1,5 +1,4 @@
 #include "fvm/DarcyStart.h"
-#include "fvm/BrinkmanSchur.h"
 #include "fvm/Medium.h"
 #include "mesh/GhostedCells.h"
 
@@ -18,13 +17,18 @@ DarcyStart::DarcyStart(const mesh::Grid &grid, const StaggeredAssembler &asmb, d
 
 DarcyStart::~DarcyStart() { KSPDestroy(&ksp_); }
 
-DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state) const {
+DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const BrinkmanSchur *shared) const {
   Result out;
   // L without convection, steady, and the inner preconditioner the Schur block would choose.
-  BrinkmanSchur darcy(grid_, asm_.fluid(), pfmgContrast_);
-  darcy.allowStructured(true);
-  darcy.setConvectionRate(0.0);
-  darcy.update(mediumLocal, 0.0);
+  std::unique_ptr<BrinkmanSchur> own;
+  if (!shared || !shared->holdsDarcyOperator()) {
+    own = std::make_unique<BrinkmanSchur>(grid_, asm_.fluid(), pfmgContrast_);
+    own->allowStructured(true);
+    own->setConvectionRate(0.0);
+    own->update(mediumLocal, 0.0);
+    shared = own.get();
+  }
+  const BrinkmanSchur &darcy = *shared;
   Mat L = darcy.operatorL();
   Vec p, s;
   MatCreateVecs(L, &p, &s);
@@ -71,7 +75,12 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state) const {
     KSPGetConvergedReason(ksp_, &reason);
     KSPGetIterationNumber(ksp_, &its);
   }
-  KSPReset(ksp_); // lets go of L and the PC with the Schur block they belong to
+  { // let go of L and the preconditioner, which belong to the Schur block (KSPReset would reset a shared PC)
+    PC none;
+    PCCreate(grid_.decomposition().comm(), &none);
+    KSPSetPC(ksp_, none);
+    PCDestroy(&none);
+  }
   out.iterations = (int)its;
   out.converged = !ierr && reason > 0;
   if (out.converged) {

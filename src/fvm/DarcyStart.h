@@ -8,8 +8,10 @@
 // Brinkman solution; in clear fluid it is potential flow (what OpenFOAM's potentialFoam
 // gives simpleFoam to start from). Either way the saddle-point solve starts from a state
 // that already conserves mass and balances pressure against drag, instead of from rest.
+#include "fvm/BrinkmanSchur.h"
 #include "fvm/StaggeredAssembler.h"
 #include "mesh/Grid.h"
+#include <memory>
 #include <petscksp.h>
 
 namespace fvm {
@@ -30,8 +32,10 @@ public:
   // Overwrite state ([u v w p] on the grid's DMDA) with the Darcy state of the medium
   // (ghosted, Medium::ghosted), the pressure solved by conjugate gradients to
   // ||L p - s|| <= rtol ||s||. If that solve fails, state is left as it was.
-  // Options prefix -darcy_ (e.g. -darcy_ksp_monitor).
-  Result compute(Vec mediumLocal, Vec state) const;
+  // Options prefix -darcy_ (e.g. -darcy_ksp_monitor). shared: a Schur block that already
+  // holds the Darcy operator for this medium (BrinkmanSchur::holdsDarcyOperator: flow
+  // without convection), whose L and preconditioner are then used instead of new ones.
+  Result compute(Vec mediumLocal, Vec state, const BrinkmanSchur *shared = nullptr) const;
 
 private:
   const mesh::Grid &grid_;

@@ -438,7 +438,12 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
     if (xmax == 0) { // from rest: start from the medium's Darcy state instead
       const bool prepared = A_ && stampOf(x_) == assembledState_;
       PetscLogEventBegin(events().darcy, 0, 0, 0, 0);
-      const DarcyStart::Result d = darcy_->compute(medium.ghosted(), x_);
+      // Without convection the Schur block prepare() set up holds the Darcy operator
+      // already, if it was built on this medium's assembly.
+      PetscObjectState as = -1;
+      if (A_) PetscObjectStateGet((PetscObject)A_, &as);
+      const bool current = kspReady_ && stampOf(medium.global()) == assembledMedium_ && as == setupMatrix_;
+      const DarcyStart::Result d = darcy_->compute(medium.ghosted(), x_, current ? schur_.get() : nullptr);
       PetscLogEventEnd(events().darcy, 0, 0, 0, 0);
       rep.darcyStartIterations = d.converged ? d.iterations : -1; // not converged: still at rest
       // The first solve keeps the assembly prepare() made at rest (convection linearised
