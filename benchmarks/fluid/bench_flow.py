@@ -27,7 +27,7 @@ for nx in (32, 64) + (() if args.quick else (128,)):
     cases.append((f"slab_{nx}x{nx//2}x{nx//2}", slab(nx)))
     cases.append((f"slab_{nx}x{nx//2}x{nx//2}_stokes", slab(nx) + ["-flow_convection", "false"]))
 
-stage_events = ["FlowCreateMatrix", "FlowAssemble", "FlowSchurUpdate", "PCSetUp", "PCApply", "KSPSolve", "MatMult"]
+stage_events = ["FlowCreateMatrix", "FlowDarcyStart", "FlowAssemble", "FlowSchurUpdate", "PCSetUp", "PCApply", "KSPSolve", "MatMult"]
 rows = []
 for name, opts in cases:
     for n in args.ranks:
