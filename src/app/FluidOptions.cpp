@@ -155,6 +155,12 @@ std::string preconditionerLines(const fvm::FlowSolver &solver) {
                   "-pressure_pc_type wins)\n",
                   schur->innerPreconditioner().c_str(), schur->coefficientContrast());
     line += buf;
+    if (schur->oseenShare() > 0) {
+      std::snprintf(buf, sizeof buf, "  Schur block Oseen term: %s (at most %.2g %% of a face coefficient; kept from %g %%)\n",
+                    schur->oseenKept() ? "kept" : "left out", 100 * schur->oseenShare(),
+                    100 * fvm::BrinkmanSchur::kOseenNegligible);
+      line += buf;
+    }
   }
   if (solver.directSchur()) line += "  block preconditioner applied directly, without sub-matrices (-flow_schur_direct)\n";
   return line;

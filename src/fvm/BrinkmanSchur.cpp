@@ -150,8 +150,36 @@ double BrinkmanSchur::mobility(double n1, double n2, double r1, double r2, doubl
   // same face exchange coefficient as the operator (series resistance beta/n^2)
   double b = n * n * 0.5 * (r1 + r2);
   if (dt > 0) b += rho * n / dt;
-  b += convRate_ * rho * n; // Oseen: convection acts like a reaction rho n |u| k (FlowSolver::oseenRate)
+  b += builtRate_ * rho * n; // Oseen: convection acts like a reaction rho n |u| k (FlowSolver::oseenRate)
   return n * n / (b + eps_);
+}
+
+// The Oseen reaction's largest share of a face coefficient's denominator (collective).
+double BrinkmanSchur::oseenShare(const double *por, const double *res, double dt) const {
+  if (convRate_ <= 0) return 0;
+  const auto N = grid_.cells();
+  const double rho = fluid_.density;
+  PetscInt gs[3], gm[3];
+  DMDAGetGhostCorners(dm1_, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
+  const PetscInt stride[3] = {1, gm[0], gm[0] * gm[1]};
+  const auto s = grid_.ownedStart(), c = grid_.ownedCount();
+  double share = 0;
+  for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
+    for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
+      for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
+        const PetscInt idx[3] = {i, j, k}, a = ((k - gs[2]) * gm[1] + (j - gs[1])) * gm[0] + (i - gs[0]);
+        for (int d = 0; d < 3; ++d) {
+          if (idx[d] + 1 >= N[d] && !grid_.periodic(d)) continue; // the +d face is a side (outlet: half face of a)
+          const PetscInt b2 = a + stride[d];
+          const double n = 0.5 * (por[a] + por[b2]), reaction = convRate_ * rho * n;
+          double rest = n * n * 0.5 * (res[a] + res[b2]) + eps_;
+          if (dt > 0) rest += rho * n / dt;
+          share = std::max(share, reaction / (reaction + rest));
+        }
+      }
+  double all = share;
+  MPI_Allreduce(&share, &all, 1, MPI_DOUBLE, MPI_MAX, grid_.decomposition().comm());
+  return all;
 }
 
 void BrinkmanSchur::update(Vec mediumLocal, double dt) {
@@ -177,6 +205,13 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
     }
     VecRestoreArrayRead(mediumLocal, &mv);
   }
+  // Where the Oseen reaction is under kOseenNegligible of every face coefficient, L is
+  // spectrally that close to the operator without it; leaving it out then makes L the
+  // Darcy operator, which the Darcy start shares (bench C: 0.7 %, 8 outer iterations
+  // either way, one L and PFMG set-up fewer).
+  oseenShare_ = oseenShare(por.data(), res.data(), dt);
+  builtRate_ = oseenShare_ < kOseenNegligible ? 0.0 : convRate_;
+  builtDt_ = dt;
   auto local = [&](const PetscInt q[3]) { return ((q[2] - gs[2]) * gm[1] + (q[1] - gs[1])) * gm[0] + (q[0] - gs[0]); };
   auto weight = [&](PetscInt a, PetscInt b2) { return mobility(por[a], por[b2], res[a], res[b2], dt); };
   // Rows in owned (global) order, columns global and sorted: the first update creates
@@ -281,8 +316,6 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
     MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY);
     MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY);
   }
-  builtRate_ = convRate_;
-  builtDt_ = dt;
   KSPSetOperators(inner_, L_, L_);
   // Set up now, not at the first application: PCMG reads its level options
   // (-pressure_mg_levels_*) here, before the run checks for unused options.

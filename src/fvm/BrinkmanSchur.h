@@ -49,6 +49,12 @@ public:
   // contrast measured for the choice.
   const std::string &innerPreconditioner() const { return innerPc_; }
   double coefficientContrast() const { return contrast_; }
+  // At the last update: the Oseen reaction's largest share of one of L's face
+  // coefficients (0 without convection), and whether L kept it (only at
+  // kOseenNegligible and above).
+  double oseenShare() const { return oseenShare_; }
+  bool oseenKept() const { return builtRate_ > 0; }
+  static constexpr double kOseenNegligible = 0.01;
   KSP inner() const { return inner_; }
 
 private:
@@ -64,7 +70,9 @@ private:
   KSP inner_ = nullptr;
   double convRate_ = 0;
   double eps_; // mu / Lx^2: keeps L regular in clear fluid
-  double builtRate_ = -1, builtDt_ = -1; // convRate_ and dt of the last update
+  double builtRate_ = -1, builtDt_ = -1; // the Oseen rate L holds and dt, at the last update
+  double oseenShare_ = 0;
+  double oseenShare(const double *por, const double *res, double dt) const;
   double pfmgContrast_ = 10, contrast_ = -1;
   bool structuredAllowed_ = true;
   std::string innerPc_;
