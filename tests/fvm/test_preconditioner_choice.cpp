@@ -10,6 +10,9 @@
 //    exactly 1, slip sides) and the velocity block Jacobi, BoomerAMG where a porous
 //    slab puts jumps in it or the velocity block is AMG (clear fluid), and
 //    BoomerAMG by request (-flow_schur_pfmg_contrast 0) gives the same solution as PFMG;
+//  * the Oseen reaction in L: its largest share of a face coefficient equals the
+//    analytic r/(r + beta + eps), r = rho n |u| pi/sqrt(Lx hx), and it is kept from
+//    1 % (the box at U: 1.55 %) and left out below (at U/5: 0.31 %);
 //  * a solver's defaults (-flow_*, -velocity_*, -pressure_*: GMRES restart, field
 //    split, BoomerAMG settings) are out of the options database once it is set up,
 //    so the next solver in the process sees only what the user gave (none here).
@@ -38,6 +41,8 @@ struct Outcome {
   double contrast;
   std::vector<std::vector<double>> x;
   int leftovers; // -flow_/-velocity_/-pressure_ options in the database after the solve
+  double oseenShare;
+  bool oseenKept;
 };
 
 int solverOptionsInDatabase() {
@@ -54,9 +59,9 @@ int solverOptionsInDatabase() {
 }
 
 // porous: Darcy resistance everywhere; slab: 100 times that in the middle third of x.
-Outcome solve(bool porous, bool convection, bool direct, double pfmgContrast = 10, bool slab = false) {
+Outcome solve(bool porous, bool convection, bool direct, double pfmgContrast = 10, bool slab = false, double U = kU) {
   fvm::FlowBoundary bc;
-  bc.inletSuperficial = [](double, double) { return kU; };
+  bc.inletSuperficial = [U](double, double) { return U; };
   fvm::SolverSettings s;
   s.picardRtol = 1e-10;
   s.linearRtol = 1e-10;
@@ -76,6 +81,8 @@ Outcome solve(bool porous, bool convection, bool direct, double pfmgContrast = 1
   o.pressurePc = fc.solver->brinkmanSchur()->innerPreconditioner();
   o.contrast = fc.solver->brinkmanSchur()->coefficientContrast();
   o.leftovers = solverOptionsInDatabase();
+  o.oseenShare = fc.solver->brinkmanSchur()->oseenShare();
+  o.oseenKept = fc.solver->brinkmanSchur()->oseenKept();
   for (int c = 0; c < 4; ++c) o.x.push_back(fvm::gatherNatural(fc.grid->dm(), fc.solver->state(), c));
   return o;
 }
@@ -157,6 +164,16 @@ int main(int argc, char **argv) {
              d.pressurePc == "pfmg" && b.pressurePc == "hypre", 1);
     ck.equal("convective box: BoomerAMG run converged (1 = yes)", b.rep.converged, 1);
     ck.below("convective box: max relative difference of u and p, PFMG vs BoomerAMG", uAndPDifference(d, b), 1e-9);
+  }
+  for (double U : {kU, kU / 5}) {
+    // n = 1; the plug flow u = U on every x-face gives the largest Oseen rate (x direction)
+    const double r = kRho * U * M_PI / std::sqrt(1e-3 * 5e-5), want = r / (r + kMu / kK + kMu / (1e-3 * 1e-3));
+    Outcome o = solve(true, true, true, 10, false, U);
+    say("convective Darcy box at U = %g: Oseen share of L's face coefficients %.10g (analytic %.10g), %s\n", U,
+        o.oseenShare, want, o.oseenKept ? "kept" : "left out");
+    ck.below("convective box: |Oseen share / analytic - 1|", std::fabs(o.oseenShare / want - 1), 1e-8);
+    ck.equal("convective box: Oseen term kept from 1 % (1 = yes)", o.oseenKept, want >= 0.01);
+    ck.equal("convective box: converged (1 = yes)", o.rep.converged, 1);
   }
   int rc = ck.finish();
   PetscFinalize();
