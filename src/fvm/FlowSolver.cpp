@@ -446,6 +446,7 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
       const DarcyStart::Result d = darcy_->compute(medium.ghosted(), x_, current ? schur_.get() : nullptr);
       PetscLogEventEnd(events().darcy, 0, 0, 0, 0);
       rep.darcyStartIterations = d.converged ? d.iterations : -1; // not converged: still at rest
+      rep.darcyStartFailed = !d.converged;
       // The first solve keeps the assembly prepare() made at rest (convection linearised
       // about the inlet's plug flow) and its preconditioner, with the Darcy state as its
       // initial guess: linearising about that instead would cost an assembly (bench C:

@@ -54,6 +54,7 @@ struct SolveReport {
   int lastLinearIterations = 0;
   double residual = 0;         // final relative nonlinear residual
   int darcyStartIterations = -1; // pressure-solve iterations of the Darcy start; -1: none
+  bool darcyStartFailed = false;  // its pressure solve did not converge: the solve started from rest
   std::string reason;          // why it stopped if not converged
 };
 

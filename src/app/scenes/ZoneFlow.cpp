@@ -84,6 +84,9 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
   solver_->setMonitor(nullptr); // it refers to this call's history and counters
   if (rep.darcyStartIterations >= 0)
     ctx.say("  started from the medium's Darcy state (%d pressure iterations; -flow_start)\n", rep.darcyStartIterations);
+  else if (rep.darcyStartFailed)
+    ctx.say("  the Darcy start's pressure solve did not converge (see -darcy_ksp_monitor, -darcy_ksp_max_it): "
+            "started from rest\n");
   if (!rep.converged) {
     failure = rep.reason;
     return false;
