@@ -29,4 +29,16 @@ struct FlowCase {
   }
 };
 
+// A channel along x with slip sides and a uniform inlet superficial velocity U.
+struct SlipChannel {
+  mesh::GridSpec g;
+  fvm::FlowBoundary bc;
+  SlipChannel(const mesh::Int3 &cells, const mesh::Vec3 &length, double U) {
+    g.cells = cells;
+    g.length = length;
+    g.sideY = g.sideZ = mesh::SideKind::Slip;
+    bc.inletSuperficial = [U](double, double) { return U; };
+  }
+};
+
 } // namespace testing_fp

@@ -18,13 +18,8 @@ using namespace testing_fp;
 
 static void uniformBox(Checker &ck) {
   const double Lx = 0.004, W = 0.0016, U = 0.01, mu = 1e-3, n = 0.6, K = 1e-10;
-  mesh::GridSpec g;
-  g.cells = {40, 16, 16};
-  g.length = {Lx, W, W};
-  g.sideY = g.sideZ = mesh::SideKind::Slip;
-  fvm::FlowBoundary bc;
-  bc.inletSuperficial = [=](double, double) { return U; };
-  FlowCase c(g, {1000.0, mu, true}, bc);
+  const SlipChannel ch({40, 16, 16}, {Lx, W, W}, U);
+  FlowCase c(ch.g, {1000.0, mu, true}, ch.bc);
   const double beta = mu * n * n / K, eps = mu / (Lx * Lx);
   c.medium->forEachCell([&](double, double, double, PetscScalar *v) {
     v[fvm::kN] = v[fvm::kNOld] = n;

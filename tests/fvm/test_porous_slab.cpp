@@ -12,15 +12,10 @@ using namespace testing_fp;
 
 static void darcy(Checker &ck) {
   const double L = 0.02, W = 0.004, T = 0.005, U = 0.01, mu = 1e-3, n = 0.65, K = 1e-9;
-  mesh::GridSpec g;
-  g.cells = {80, 8, 8};
-  g.length = {L, W, W};
-  g.sideY = g.sideZ = mesh::SideKind::Slip;
-  fvm::FlowBoundary bc;
-  bc.inletSuperficial = [=](double, double) { return U; };
+  const SlipChannel ch({80, 8, 8}, {L, W, W}, U);
   fvm::SolverSettings s;
   s.linearRtol = 1e-12;
-  FlowCase c(g, {1000.0, mu, true}, bc, s);
+  FlowCase c(ch.g, {1000.0, mu, true}, ch.bc, s);
   const double beta = mu * n * n / K;
   c.medium->forEachCell([&](double x, double, double, PetscScalar *v) {
     if (std::fabs(x - 0.5 * L) < 0.5 * T) v[fvm::kN] = v[fvm::kNOld] = n, v[fvm::kBeta] = beta;
