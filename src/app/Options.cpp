@@ -146,11 +146,20 @@ void rejectUnusedOptions() {
   static const char *petscOwned[] = {"log_view", "options_left", "memory_view", "malloc_debug", "malloc_dump",
                                      "options_file", "help", "log_view_memory", "info", "fp_trap", "on_error_abort",
                                      "check_pointer_intensity", "malloc", "objects_dump", "history"};
+  // Viewers a KSP reads only when its solve ends (KSPSolve: KSPConvergedReasonViewFromOptions,
+  // KSPViewFromOptions, ...), on the solvers' prefixes; matched whole, so a misspelling is still caught.
+  static const char *solverPrefixes[] = {"flow_", "velocity_", "pressure_", "schur_", "darcy_"};
+  static const char *atSolve[] = {"ksp_converged_reason", "ksp_view", "ksp_view_final_residual",
+                                  "ksp_view_eigenvalues", "ksp_view_singularvalues", "ksp_view_mat",
+                                  "ksp_view_rhs", "ksp_view_solution"};
   std::string bad;
   for (PetscInt i = 0; i < n; ++i) {
     bool owned = false;
     for (const char *p : petscOwned)
       if (!std::strncmp(names[i], p, std::strlen(p))) owned = true;
+    for (const char *p : solverPrefixes)
+      for (const char *v : atSolve)
+        if (std::string(names[i]) == std::string(p) + v) owned = true;
     if (!owned) bad += (bad.empty() ? "-" : ", -") + std::string(names[i]);
   }
   PetscOptionsLeftRestore(nullptr, &n, &names, &values);

@@ -94,5 +94,17 @@ if run -options_file "$src/input/permeability.opts" -output_dir "$out" >"$work/s
 else
   fail=$((fail+1)); echo "FAIL control run"; cat "$work/stderr"
 fi
+# PETSc's end-of-solve viewers on the solver prefixes are read only inside KSPSolve,
+# after the unused-option check: accepted, and they print; a misspelt one is refused
+out="$work/viewers"
+if run -options_file "$src/input/permeability.opts" -output_dir "$out" -flow_ksp_converged_reason \
+     -darcy_ksp_converged_reason >"$work/stdout" 2>"$work/stderr" \
+   && grep -q 'Linear flow_ solve converged' "$work/stdout" && grep -q 'Linear darcy_ solve converged' "$work/stdout" \
+   && grep -q '"converged": true' "$out/summary.json"; then
+  pass=$((pass+1)); echo "PASS -flow_ksp_converged_reason and -darcy_ksp_converged_reason accepted and printed"
+else
+  fail=$((fail+1)); echo "FAIL end-of-solve viewers"; head -5 "$work/stderr"
+fi
+expect_refused "-flow_ksp_converged_reasn" -flow_ksp_converged_reasn
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
