@@ -155,7 +155,7 @@ double BrinkmanSchur::mobility(double n1, double n2, double r1, double r2, doubl
 }
 
 // The Oseen reaction's largest share of a face coefficient's denominator (collective).
-double BrinkmanSchur::oseenShare(const double *por, const double *res, double dt) const {
+double BrinkmanSchur::measureOseenShare(const double *por, const double *res, double dt) const {
   if (convRate_ <= 0) return 0;
   const auto N = grid_.cells();
   const double rho = fluid_.density;
@@ -209,7 +209,7 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   // spectrally that close to the operator without it; leaving it out then makes L the
   // Darcy operator, which the Darcy start shares (bench C: 0.7 %, 8 outer iterations
   // either way, one L and PFMG set-up fewer).
-  oseenShare_ = oseenShare(por.data(), res.data(), dt);
+  oseenShare_ = measureOseenShare(por.data(), res.data(), dt);
   builtRate_ = oseenShare_ < kOseenNegligible ? 0.0 : convRate_;
   builtDt_ = dt;
   auto local = [&](const PetscInt q[3]) { return ((q[2] - gs[2]) * gm[1] + (q[1] - gs[1])) * gm[0] + (q[0] - gs[0]); };

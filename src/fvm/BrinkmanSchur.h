@@ -38,7 +38,7 @@ public:
   PetscErrorCode applyInverse(Vec r, Vec z);
   Mat operatorL() const { return L_; }
   // L (and the inner preconditioner set up on it) is the Darcy operator: last updated
-  // steady and without the Oseen term.
+  // steady and without the Oseen term (no convection, or a share below kOseenNegligible).
   bool holdsDarcyOperator() const { return L_ && builtRate_ == 0 && builtDt_ == 0; }
   // L's coefficient n_f^2 / (n_f^2 (r1 + r2)/2 + rho n_f/dt + rho n_f |u| k + eps) on the
   // face between cells of porosity n1, n2 and series resistance r = beta/n^2
@@ -72,7 +72,7 @@ private:
   double eps_; // mu / Lx^2: keeps L regular in clear fluid
   double builtRate_ = -1, builtDt_ = -1; // the Oseen rate L holds and dt, at the last update
   double oseenShare_ = 0;
-  double oseenShare(const double *por, const double *res, double dt) const;
+  double measureOseenShare(const double *por, const double *res, double dt) const;
   double pfmgContrast_ = 10, contrast_ = -1;
   bool structuredAllowed_ = true;
   std::string innerPc_;

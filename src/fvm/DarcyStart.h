@@ -33,8 +33,9 @@ public:
   // (ghosted, Medium::ghosted), the pressure solved by conjugate gradients to
   // ||L p - s|| <= rtol ||s||. If that solve fails, state is left as it was.
   // Options prefix -darcy_ (e.g. -darcy_ksp_monitor). shared: a Schur block that already
-  // holds the Darcy operator for this medium (BrinkmanSchur::holdsDarcyOperator: flow
-  // without convection), whose L and preconditioner are then used instead of new ones.
+  // holds the Darcy operator for this medium (BrinkmanSchur::holdsDarcyOperator: no
+  // convection, or an Oseen term too small to keep), whose L and preconditioner are then
+  // used instead of new ones.
   Result compute(Vec mediumLocal, Vec state, const BrinkmanSchur *shared = nullptr) const;
 
 private:

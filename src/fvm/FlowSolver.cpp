@@ -438,8 +438,8 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
     if (xmax == 0) { // from rest: start from the medium's Darcy state instead
       const bool prepared = A_ && stampOf(x_) == assembledState_;
       PetscLogEventBegin(events().darcy, 0, 0, 0, 0);
-      // Without convection the Schur block prepare() set up holds the Darcy operator
-      // already, if it was built on this medium's assembly.
+      // The Schur block prepare() set up may hold the Darcy operator already (no
+      // convection, or an Oseen term too small to keep), if built on this medium's assembly.
       PetscObjectState as = -1;
       if (A_) PetscObjectStateGet((PetscObject)A_, &as);
       const bool current = kspReady_ && stampOf(medium.global()) == assembledMedium_ && as == setupMatrix_;
