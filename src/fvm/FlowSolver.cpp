@@ -266,10 +266,17 @@ bool FlowSolver::directSchurApplies() const {
   return !other;
 }
 
-void FlowSolver::setupKsp(double dt) {
+bool FlowSolver::preconditionerCurrent(double dt) const {
+  if (!kspReady_ || !A_ || dt != setupDt_) return false;
   PetscObjectState as;
   PetscObjectStateGet((PetscObject)A_, &as);
-  if (kspReady_ && as == setupMatrix_ && dt == setupDt_) return; // nothing changed since the last set-up
+  return as == setupMatrix_;
+}
+
+void FlowSolver::setupKsp(double dt) {
+  if (preconditionerCurrent(dt)) return; // nothing changed since the last set-up
+  PetscObjectState as;
+  PetscObjectStateGet((PetscObject)A_, &as);
   // Built for this dt and not used yet (prepare, then a steady solve from the Darcy start).
   const bool unused = kspReady_ && lastIts_ < 0 && dt == setupDt_;
   setupMatrix_ = as;
@@ -440,9 +447,7 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
       PetscLogEventBegin(events().darcy, 0, 0, 0, 0);
       // The Schur block prepare() set up may hold the Darcy operator already (no
       // convection, or an Oseen term too small to keep), if built on this medium's assembly.
-      PetscObjectState as = -1;
-      if (A_) PetscObjectStateGet((PetscObject)A_, &as);
-      const bool current = kspReady_ && stampOf(medium.global()) == assembledMedium_ && as == setupMatrix_;
+      const bool current = preconditionerCurrent(0.0) && stampOf(medium.global()) == assembledMedium_;
       const DarcyStart::Result d = darcy_->compute(medium.ghosted(), x_, current ? schur_.get() : nullptr);
       PetscLogEventEnd(events().darcy, 0, 0, 0, 0);
       rep.darcyStartIterations = d.converged ? d.iterations : -1; // not converged: still at rest

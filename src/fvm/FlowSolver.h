@@ -131,6 +131,8 @@ private:
   bool linearSolve(SolveReport &rep); // KSPSolve(b_ -> x_); false (and rep.reason) on a PETSc error
   void configureKsp();
   void setupKsp(double dt);
+  // The preconditioner was set up on A as it is now, for this dt.
+  bool preconditionerCurrent(double dt) const;
   // Assemble A and b at the current state unless neither the medium nor the iterate
   // changed since the last steady assembly (PETSc object states tell).
   void assemble(Medium &medium, double dt);
