@@ -54,6 +54,18 @@ struct Row {
   }
 };
 
+// A kernel cell on a y or z side that is slip or wall (Stencil::interior): per
+// direction, whether its low (high) neighbour lies outside the domain. There the
+// general emitter's boundary conditions come to: medium reads clamp to the cell itself,
+// a tangential velocity reflects onto the cell's own unknown (mult +1 slip, -1 wall),
+// and the wall-normal face on that side is known, 0. above[c]: momentum row c's +c
+// neighbour face is the wall-normal face at the far side (known, 0).
+struct CellSides {
+  bool any = false; // false: an interior cell, nothing below applies
+  bool lo[3] = {false, false, false}, hi[3] = {false, false, false}, above[3] = {false, false, false};
+  double loMult[3] = {1, 1, 1}, hiMult[3] = {1, 1, 1};
+};
+
 // Everything the discrete operator reads, with index helpers on the ghosted layout
 // (mesh::GhostedCells: N, per, gs, gm, cellLocal, clampCell).
 struct Stencil : mesh::GhostedCells {
@@ -73,18 +85,13 @@ struct Stencil : mesh::GhostedCells {
     }
     DMDAGetCorners(g.dm(), &os[0], &os[1], &os[2], &om[0], &om[1], &om[2]);
   }
-  // Which of the cell's rows (bit c: momentum c, bit 3: continuity) meet no boundary
-  // condition and read only owned cells, so that local order is global order
-  // (DenseRow's fixed template): all four if the layer around the cell is owned, but
-  // for momentum c the next c-face must not be a wall either.
-  unsigned interior(const PetscInt c[3]) const {
-    for (int d = 0; d < 3; ++d)
-      if (c[d] <= os[d] || c[d] >= os[d] + om[d] - 1) return 0;
-    unsigned mask = 15;
-    for (int d = 1; d < 3; ++d)
-      if (!per[d] && c[d] + 2 >= N[d]) mask &= ~(1u << d);
-    return mask;
-  }
+  // Which of the cell's rows (bit c: momentum c, bit 3: continuity) the kernel gives:
+  // the layer around the cell must be owned, so that local order is global order
+  // (DenseRow's fixed template), except where it lies outside a y or z side that is
+  // slip or wall (sides: what the kernel then reads in its place). The inlet and
+  // outlet planes, rank edges, periodic sides and the wall-normal dummies stay with
+  // the general emitter.
+  unsigned interior(const PetscInt c[3], CellSides &sides) const;
   double medium(PetscInt i, PetscInt j, PetscInt k, int comp) const {
     PetscInt c[3] = {i, j, k};
     clampCell(c);
@@ -161,6 +168,35 @@ struct Stencil : mesh::GhostedCells {
   }
 };
 
+unsigned Stencil::interior(const PetscInt c[3], CellSides &sides) const {
+  sides = CellSides{};
+  // x: the inlet and outlet planes and rank edges go to the emitter
+  if (c[0] <= os[0] || c[0] >= os[0] + om[0] - 1) return 0;
+  unsigned mask = 15;
+  for (int d = 1; d < 3; ++d) {
+    const bool lo = c[d] <= os[d], hi = c[d] >= os[d] + om[d] - 1;
+    if (per[d]) {
+      if (lo || hi) return 0; // the wrap: ghost columns out of global order
+      continue;
+    }
+    if (lo || hi) {
+      // only at the domain's own side, with the layer on the other side owned
+      if (lo && hi) return 0;
+      if ((lo && c[d] != 0) || (hi && c[d] != N[d] - 1) || N[d] < 3) return 0;
+      sides.lo[d] = lo;
+      sides.hi[d] = hi;
+      (lo ? sides.loMult : sides.hiMult)[d] = kind[d] == mesh::SideKind::Wall ? -1.0 : 1.0;
+      sides.any = true;
+    }
+    if (c[d] == N[d] - 1) mask &= ~(1u << d); // the wall-normal dummy row
+    if (c[d] + 2 == N[d]) {                   // momentum d's +d neighbour face is the far wall-normal face
+      sides.above[d] = true;
+      sides.any = true;
+    }
+  }
+  return mask;
+}
+
 // One row of an interior cell (Stencil::interior) in the fixed column template:
 // local (ghosted) columns in sorted order and the row's values, its Fixed part summed
 // first and then the Variable terms added in emission order, as sumRow does for the
@@ -213,16 +249,21 @@ struct InteriorTemplate {
   }
 };
 
-// The four rows of interior cell lc (ghosted local index): the general emitter's
-// terms with every Affine a plain unknown (mult 1, cst 0) and no clamping, so it runs
-// on direct offsets. Keep the two in step: fvm_interior_kernel compares them.
+// The four rows of kernel cell lc (ghosted local index): the general emitter's terms
+// with every Affine a plain unknown (mult 1, cst 0) and no clamping, so it runs on
+// direct offsets. Keep the two in step: fvm_interior_kernel compares them.
+// Sides (a cell on a slip or wall side, CellSides): the boundary's Affines too, in the
+// same emission order: a reflected neighbour adds its terms to the diagonal times its
+// mult, a known (wall-normal) face drops its column, and the row keeps the template's
+// other slots (still in global order).
 // Momentum rows always get their Fixed part too (recomputing it costs about what
 // reading it back would, and leaves 9 stored values per row unallocated: 37 MB on
 // bench C); the continuity row, which has no Variable part, only when refresh.
-// The diagonal collects 7 Fixed and 6 Variable terms: in scalars, in emission order;
+// The diagonal collects its Fixed and Variable terms in scalars, in emission order;
 // every other column gets at most one of each.
-void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidProperties &fluid, PetscInt lc,
-                      double dt, bool refresh, DenseRow rows[4]) {
+template <bool Sides>
+void kernelCellRows(const Stencil &S, const InteriorTemplate &T, const FluidProperties &fluid, PetscInt lc,
+                    double dt, bool refresh, const CellSides &cs, DenseRow rows[4]) {
   using Scheme = FluidProperties::Convection;
   const double mu = fluid.viscosity, rho = fluid.density;
   const bool conv = fluid.convection && rho > 0, transient = dt > 0;
@@ -230,6 +271,11 @@ void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidPr
   auto m = [med](PetscInt q, int comp) { return med[q * kMediumDof + comp]; };
   auto n = [med](PetscInt q) { return med[q * kMediumDof + kN]; };
   auto itv = [it](PetscInt col) { return it ? it[col] : 0.0; };
+  // the neighbour cell's offset in d on `side`: the cell itself outside a side (clamped)
+  auto step = [&](int d, int side) -> PetscInt {
+    if (Sides && (side > 0 ? cs.hi[d] : cs.lo[d])) return 0;
+    return side * T.stride[d];
+  };
   const double vol = 1.0;
   for (int c = 0; c < 3; ++c) {
     DenseRow &r = rows[c];
@@ -237,19 +283,46 @@ void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidPr
     r.rhsFixed = r.rhsVariable = 0.0;
     r.variable = conv || transient;
     r.variableMatrix = conv;
-    for (int t = 0; t < 9; ++t) r.cols[t] = lc * 4 + T.velOff[c][t];
     const PetscInt sc = T.stride[c], lhi = lc + sc;
     const double hc = S.h[c];
     const double nlo = n(lc), nhi = n(lhi);
     const double nf = 0.5 * (nlo + nhi);
     const int self = T.self[c];
+    // Sides: slot t's terms go to slot target[t] times mult[t]; -1 drops them (a known face)
+    int target[9];
+    double mult[9];
+    if (Sides) {
+      for (int t = 0; t < 9; ++t) target[t] = t, mult[t] = 1.0;
+      if (c != 0 && cs.lo[c]) target[T.minus[c][c]] = -1;
+      if (cs.above[c]) target[T.plus[c][c]] = -1;
+      for (int d = 1; d < 3; ++d) {
+        if (d == c) continue;
+        if (cs.lo[d]) target[T.minus[c][d]] = self, mult[T.minus[c][d]] = cs.loMult[d];
+        if (cs.hi[d]) target[T.plus[c][d]] = self, mult[T.plus[c][d]] = cs.hiMult[d];
+      }
+    }
     double *fx = r.vals; // the Fixed part first; the diagonal's in fself
     double fself = 0.0;
-    double var[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, varSelf[6];
+    double var[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, varSelf[10];
     int nSelf = 0;
     auto put = [&](int slot, double v) {
+      if (Sides) {
+        if (target[slot] < 0) return;
+        v *= mult[slot];
+        slot = target[slot];
+      }
       if (slot == self) varSelf[nSelf++] = v;
       else var[slot] = v;
+    };
+    auto putFixed = [&](int slot, double v) { // a non-diagonal slot's one Fixed term
+      if (Sides) {
+        if (target[slot] < 0) return;
+        if (target[slot] == self) {
+          fself += v * mult[slot];
+          return;
+        }
+      }
+      fx[slot] = v;
     };
     // Convective face flux (the emitter's flux lambda): lo/hi are slots, vl/vh the iterate there.
     auto flux = [&](int lo, int hi, double vl, double vh, double mass, double w, double nn, double h) {
@@ -269,17 +342,17 @@ void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidPr
     fx[T.pLo[c]] = -nf / hc;
     fx[T.pHi[c]] = nf / hc;
     fself += mu * nlo / (hc * hc);
-    fx[T.minus[c][c]] = -mu * nlo / (hc * hc);
+    putFixed(T.minus[c][c], -mu * nlo / (hc * hc));
     const PetscInt cself = lc * 4 + c, cm = (lc - sc) * 4 + c, cp = lhi * 4 + c;
     const double us = conv ? itv(cself) : 0.0;
     if (conv) {
-      const double vm = itv(cm);
+      const double vm = Sides && c != 0 && cs.lo[c] ? 0.0 : itv(cm); // known: the wall-normal face
       flux(T.minus[c][c], self, vm, us, rho * nlo * 0.5 * (vm + us), -1.0 / hc, nlo, hc);
     }
     fself += mu * nhi / (hc * hc);
-    fx[T.plus[c][c]] = -mu * nhi / (hc * hc);
+    putFixed(T.plus[c][c], -mu * nhi / (hc * hc));
     if (conv) {
-      const double vp = itv(cp);
+      const double vp = Sides && cs.above[c] ? 0.0 : itv(cp);
       flux(self, T.plus[c][c], us, vp, rho * nhi * 0.5 * (us + vp), 1.0 / hc, nhi, hc);
     }
     for (int d = 0; d < 3; ++d) {
@@ -288,18 +361,21 @@ void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidPr
       const PetscInt sd = T.stride[d];
       for (int side = -1; side <= 1; side += 2) {
         const int q = side > 0 ? T.plus[c][d] : T.minus[c][d];
+        const PetscInt sq = step(d, side);
         double sum = 0;
         for (int a = 0; a < 2; ++a)
-          for (int b = 0; b < 2; ++b) sum += n(lc + a * sc + side * b * sd);
+          for (int b = 0; b < 2; ++b) sum += n(lc + a * sc + b * sq);
         const double ne = 0.25 * sum;
         const double a = vol * mu * ne / (hd * hd);
         fself += a;
-        fx[q] = -a;
+        putFixed(q, -a);
         if (conv) {
           // transport velocity (component d) on this edge: mean of the two d-faces
+          // (outside a side: the wall-normal face, 0; the neighbour: the reflection)
+          const bool outside = Sides && sq == 0;
           const PetscInt f0 = side > 0 ? lc : lc - sd;
-          const double vd = 0.5 * (itv(f0 * 4 + d) + itv((f0 + sc) * 4 + d));
-          const double vq = itv((lc + side * sd) * 4 + c);
+          const double vd = outside ? 0.5 * (0.0 + 0.0) : 0.5 * (itv(f0 * 4 + d) + itv((f0 + sc) * 4 + d));
+          const double vq = outside ? mult[q] * us + 0.0 : itv((lc + side * sd) * 4 + c);
           if (side > 0) flux(self, q, us, vq, rho * ne * vd, vol / hd, ne, hd);
           else flux(q, self, vq, us, rho * ne * vd, -vol / hd, ne, hd);
         }
@@ -317,23 +393,39 @@ void interiorCellRows(const Stencil &S, const InteriorTemplate &T, const FluidPr
     for (int t = 0; t < 9; ++t) fx[t] += var[t];
     for (int e = 0; e < nSelf; ++e) fself += varSelf[e];
     fx[self] = fself;
+    int kept = 0;
+    for (int t = 0; t < 9; ++t)
+      if (!Sides || target[t] == t) {
+        r.cols[kept] = lc * 4 + T.velOff[c][t];
+        r.vals[kept++] = fx[t];
+      }
+    r.n = kept;
   }
-  // continuity: -div(n u) = -q, weighted by continuityScale
+  // continuity: -div(n u) = -q, weighted by continuityScale; a wall-normal face is known (0)
   DenseRow &r = rows[3];
-  r.n = 7;
   r.rhsFixed = r.rhsVariable = 0.0;
   r.variable = r.variableMatrix = false;
-  for (int t = 0; t < 7; ++t) r.cols[t] = lc * 4 + T.conOff[t];
-  if (!refresh) return;
+  bool keep[7] = {true, true, true, true, true, true, true};
+  if (Sides)
+    for (int d = 1; d < 3; ++d) keep[T.lo[d]] = !cs.lo[d], keep[T.hi[d]] = !cs.hi[d];
+  r.n = 0;
+  for (int t = 0; t < 7; ++t) r.n += keep[t];
+  if (!refresh) return; // no Variable part: the stored row stands
   const double nc = n(lc);
   const double sc = continuityScale(fluid, S.h, nc, m(lc, kBeta), dt);
-  std::fill(r.vals, r.vals + 7, 0.0);
+  double vals[7] = {0, 0, 0, 0, 0, 0, 0};
   for (int d = 0; d < 3; ++d) {
     const PetscInt sd = T.stride[d];
-    r.vals[T.hi[d]] = -sc * (0.5 * (nc + n(lc + sd))) / S.h[d];
-    r.vals[T.lo[d]] = sc * (0.5 * (n(lc - sd) + nc)) / S.h[d];
+    if (keep[T.hi[d]]) vals[T.hi[d]] = -sc * (0.5 * (nc + n(lc + sd))) / S.h[d];
+    if (keep[T.lo[d]]) vals[T.lo[d]] = sc * (0.5 * (n(lc - sd) + nc)) / S.h[d];
   }
   r.rhsFixed += -sc * m(lc, kMassSource);
+  int kept = 0;
+  for (int t = 0; t < 7; ++t)
+    if (keep[t]) {
+      r.cols[kept] = lc * 4 + T.conOff[t];
+      r.vals[kept++] = vals[t];
+    }
 }
 
 } // namespace
@@ -424,7 +516,7 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
       if (!refresh && !r.variable) return; // A and b still hold it
       const PetscInt np = self.patternStart_[off + 1] - self.patternStart_[off];
       if (np != r.n) throw std::logic_error("StaggeredAssembler: an interior row emitted other terms than its pattern");
-      b[off] = r.rhsFixed + r.rhsVariable; // its Fixed part is always emitted (interiorCellRows)
+      b[off] = r.rhsFixed + r.rhsVariable; // its Fixed part is always emitted (kernelCellRows)
       if (!refresh && !r.variableMatrix) return;
       MatSetValuesRow(A, self.rowStart_ + off, r.vals);
     }
@@ -579,8 +671,12 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
         ++ownedCell;
         const PetscInt cell[3] = {i, j, k};
         const PetscInt lcell = S.cellLocal(cell);
-        const unsigned interior = interiorKernel_ ? S.interior(cell) : 0;
-        if (interior) interiorCellRows(S, T, fluid_, lcell, s.dt, fixedPart, dense);
+        CellSides sides;
+        const unsigned interior = interiorKernel_ ? S.interior(cell, sides) : 0;
+        if (interior) {
+          if (sides.any) kernelCellRows<true>(S, T, fluid_, lcell, s.dt, fixedPart, sides, dense);
+          else kernelCellRows<false>(S, T, fluid_, lcell, s.dt, fixedPart, sides, dense);
+        }
         // ---- momentum, component c, on the +c face of this cell
         for (int c = 0; c < 3; ++c) {
           const PetscInt lrow = lcell * 4 + c;

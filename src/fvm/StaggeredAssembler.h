@@ -28,9 +28,10 @@ struct AssemblyState {
 
 class StaggeredAssembler {
 public:
-  // interiorKernel: the rows of cells away from boundaries and rank edges come from a
-  // kernel on direct offsets (bench C: 88 % of the rows, and a Picard re-assembly
-  // 0.175 -> 0.045 s); false: every row from the general emitter.
+  // interiorKernel: the rows of cells away from the inlet, the outlet, periodic wraps
+  // and rank edges (slip and wall sides included) come from a kernel on direct offsets
+  // (bench C: 96.8 % of the rows on one rank; a Picard re-assembly 0.175 -> 0.036 s);
+  // false: every row from the general emitter.
   // Both give the same values bit for bit (test fvm_interior_kernel).
   StaggeredAssembler(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc,
                      bool interiorKernel = true);

@@ -1,8 +1,10 @@
-// The interior kernel (StaggeredAssembler's direct-offset rows for cells away from
-// boundaries and rank edges) against the general emitter it stands in for: A and b
-// from both, for every convection scheme, steady and transient, at the first assembly
-// at a Picard re-assembly with a new iterate and at a full one, on a medium where every
-// field varies.
+// The interior kernel (StaggeredAssembler's direct-offset rows for cells away from the
+// inlet, the outlet and rank edges, including those on slip and wall sides) against the
+// general emitter it stands in for: A and b from both, for every convection scheme,
+// steady and transient, at the first assembly at a Picard re-assembly with a new
+// iterate and at a full one, on a medium where every field varies; on two grids, wall
+// y with periodic z, and slip y with wall z. And the kernel's share of the rows against
+// a count from the ownership ranges.
 // They must agree to round-off (they are built to agree bit for bit).
 #include "FlowCase.h"
 #include <petscdmda.h>
@@ -50,17 +52,41 @@ void compare(const Assembled &a, const Assembled &g, double &matDiff, double &rh
   rhsDiff = dn / an;
   VecDestroy(&e);
 }
-} // namespace
 
-int main(int argc, char **argv) {
-  PetscInitialize(&argc, &argv, nullptr, nullptr);
-  Checker ck;
+// The rows the kernel should give on this rank, counted from the ownership ranges: a
+// cell away from the x ends of its range, and in y and z either away from its range's
+// ends or, at a non-periodic side of three cells or more, on the domain's own side with
+// the next layer owned; all four of its rows but a wall-normal dummy's.
+PetscInt expectedKernelRows(const mesh::Grid &grid) {
+  PetscInt os[3], om[3], N[3];
+  DMDAGetCorners(grid.dm(), &os[0], &os[1], &os[2], &om[0], &om[1], &om[2]);
+  for (int d = 0; d < 3; ++d) N[d] = grid.cells()[d];
+  PetscInt rows = 0;
+  for (PetscInt k = os[2]; k < os[2] + om[2]; ++k)
+    for (PetscInt j = os[1]; j < os[1] + om[1]; ++j)
+      for (PetscInt i = os[0] + 1; i < os[0] + om[0] - 1; ++i) {
+        const PetscInt c[3] = {i, j, k};
+        bool ok = true;
+        int dummies = 0;
+        for (int d = 1; d < 3; ++d) {
+          const bool inside = c[d] > os[d] && c[d] < os[d] + om[d] - 1;
+          const bool side = !grid.periodic(d) && N[d] >= 3 && om[d] >= 2 &&
+                            ((c[d] == 0 && os[d] == 0) || (c[d] == N[d] - 1 && os[d] + om[d] == N[d]));
+          ok = ok && (inside || side);
+          dummies += !grid.periodic(d) && c[d] == N[d] - 1;
+        }
+        if (ok) rows += 4 - dummies;
+      }
+  return rows;
+}
+
+void compareOn(Checker &ck, mesh::SideKind sideY, mesh::SideKind sideZ, const char *sides) {
   {
     mesh::GridSpec g;
     g.cells = {13, 9, 8};
     g.length = {0.013, 0.006, 0.004};
-    g.sideY = mesh::SideKind::Wall;
-    g.sideZ = mesh::SideKind::Periodic;
+    g.sideY = sideY;
+    g.sideZ = sideZ;
     mesh::Grid grid(PETSC_COMM_WORLD, g, 4);
     fvm::Medium medium(grid);
     medium.forEachCell([](double x, double y, double z, PetscScalar *v) {
@@ -105,10 +131,10 @@ int main(int argc, char **argv) {
           double dm, db;
           compare(a, gen, dm, db);
           char what[160];
-          std::snprintf(what, sizeof what, "%s, %s, %s: A, kernel vs general emitter (max rel.)", name,
+          std::snprintf(what, sizeof what, "%s: %s, %s, %s: A, kernel vs general emitter (max rel.)", sides, name,
                         dt > 0 ? "transient" : "steady", passName[pass]);
           ck.below(what, dm, 1e-14);
-          std::snprintf(what, sizeof what, "%s, %s, %s: b, kernel vs general emitter (max rel.)", name,
+          std::snprintf(what, sizeof what, "%s: %s, %s, %s: b, kernel vs general emitter (max rel.)", sides, name,
                         dt > 0 ? "transient" : "steady", passName[pass]);
           ck.below(what, db, 1e-14);
           if (general.interiorRows() != 0) ck.equal("general emitter: interior-kernel rows", (double)general.interiorRows(), 0);
@@ -119,14 +145,31 @@ int main(int argc, char **argv) {
         VecDestroy(&a.b);
         VecDestroy(&gen.b);
       }
-    // The comparison means something only if the kernel gave rows (on every rank here).
+    // The comparison means something only if the kernel gave rows (on every rank here),
+    // and the ones it should: a side cell it gave back to the emitter would not show above.
     PetscInt least = interior;
     MPI_Allreduce(&interior, &least, 1, MPIU_INT, MPI_MIN, PETSC_COMM_WORLD);
-    ck.above("fewest interior-kernel rows on a rank", (double)least, 4);
+    char what[160];
+    std::snprintf(what, sizeof what, "%s: fewest interior-kernel rows on a rank", sides);
+    ck.above(what, (double)least, 4);
+    const PetscInt expected = expectedKernelRows(grid), miss = std::abs(interior - expected);
+    PetscInt worst = miss;
+    MPI_Allreduce(&miss, &worst, 1, MPIU_INT, MPI_MAX, PETSC_COMM_WORLD);
+    std::snprintf(what, sizeof what, "%s: interior-kernel rows minus the count from the ownership ranges (worst rank)",
+                  sides);
+    ck.equal(what, (double)worst, 0);
     VecDestroy(&it);
     VecDestroy(&itLocal);
     VecDestroy(&oldLocal);
   }
+}
+} // namespace
+
+int main(int argc, char **argv) {
+  PetscInitialize(&argc, &argv, nullptr, nullptr);
+  Checker ck;
+  compareOn(ck, mesh::SideKind::Wall, mesh::SideKind::Periodic, "wall y, periodic z");
+  compareOn(ck, mesh::SideKind::Slip, mesh::SideKind::Wall, "slip y, wall z");
   const int rc = ck.finish();
   PetscFinalize();
   return rc;
