@@ -1,8 +1,22 @@
 #include "fvm/DarcyStart.h"
 #include "fvm/Medium.h"
 #include "mesh/GhostedCells.h"
+#include <vector>
 
 namespace fvm {
+
+// L's face coefficient between ghosted cells a and b (a == b: the outlet's half face),
+// from the medium as BrinkmanSchur::update forms it (series resistance beta/n^2).
+struct DarcyStart::FaceMobility {
+  const PetscScalar *med;
+  const BrinkmanSchur &L;
+  double n(PetscInt lc) const { return med[lc * kMediumDof + kN]; }
+  double res(PetscInt lc) const {
+    const double nc = med[lc * kMediumDof + kN];
+    return med[lc * kMediumDof + kBeta] / (nc * nc);
+  }
+  double operator()(PetscInt a, PetscInt b) const { return L.mobility(n(a), n(b), res(a), res(b), 0.0); }
+};
 
 DarcyStart::DarcyStart(const mesh::Grid &grid, const StaggeredAssembler &asmb, double pfmgContrast, double rtol,
                        int maxIt)
@@ -12,6 +26,7 @@ DarcyStart::DarcyStart(const mesh::Grid &grid, const StaggeredAssembler &asmb, d
   KSPSetType(ksp_, KSPCG);
   KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED);
   KSPSetTolerances(ksp_, rtol, 0.0, PETSC_DEFAULT, maxIt);
+  KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE); // the plane-averaged solution (planeAveragedGuess)
   KSPSetFromOptions(ksp_);
 }
 
@@ -39,13 +54,8 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
   const FlowBoundary &bc = asm_.boundary();
   const PetscScalar *med;
   VecGetArrayRead(mediumLocal, &med);
-  auto n = [med](PetscInt lc) { return med[lc * kMediumDof + kN]; };
-  auto res = [med](PetscInt lc) { // series resistance beta/n^2, as BrinkmanSchur::update forms it
-    const double nc = med[lc * kMediumDof + kN];
-    return med[lc * kMediumDof + kBeta] / (nc * nc);
-  };
-  // Face coefficient between ghosted cells a and b (a == b: the outlet's half face).
-  auto w = [&](PetscInt a, PetscInt b) { return darcy.mobility(n(a), n(b), res(a), res(b), 0.0); };
+  const FaceMobility w{med, darcy};
+  auto n = [&w](PetscInt lc) { return w.n(lc); };
   const PetscInt nx = G.N[0];
   {
     // s: the cell's net outflow must equal q V; the inlet face brings U_inlet(y, z), the
@@ -64,6 +74,7 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
         }
     VecRestoreArrayWrite(s, &sv);
   }
+  planeAveragedGuess(w, s, p);
   PC pc;
   KSPGetPC(darcy.inner(), &pc);
   KSPSetPC(ksp_, pc); // set up by update(); L has not changed since
@@ -134,6 +145,51 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
   VecDestroy(&p);
   VecDestroy(&s);
   return out;
+}
+
+// The x-plane means of L p = s: summed over a plane, L's rows couple plane i only to
+// planes i-1 and i+1 through the sums of their x-face coefficients (the y and z fluxes
+// of a plane-uniform p cancel), a tridiagonal system every rank solves whole. Its
+// solution P_i, spread over each plane, is exact for a medium that varies only along x
+// (a slab, a uniform box: the conjugate gradients then have nothing left to do) and
+// carries the mean pressure drop of any other, leaving CG only the three-dimensional
+// part. The test stays ||L p - s|| <= rtol ||s|| (PETSc's default with a nonzero guess).
+void DarcyStart::planeAveragedGuess(const FaceMobility &w, Vec s, Vec p) const {
+  const mesh::GhostedCells G(grid_);
+  const mesh::Int3 st = grid_.ownedStart(), cnt = grid_.ownedCount();
+  const PetscInt nx = G.N[0];
+  const double h2 = grid_.h(0) * grid_.h(0);
+  std::vector<double> sums(3 * (size_t)nx, 0.0); // per plane: face i|i+1, the outlet's half face, s
+  double *face = sums.data(), *outlet = face + nx, *source = outlet + nx;
+  const PetscScalar *sv;
+  VecGetArrayRead(s, &sv);
+  PetscInt row = 0;
+  for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
+    for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
+      for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i, ++row) {
+        const PetscInt lc = G.cellLocal(i, j, k);
+        if (i + 1 < nx) face[i] += w(lc, G.cellLocal(i + 1, j, k)) / h2;
+        else outlet[i] += 2 * w(lc, lc) / h2;
+        source[i] += sv[row];
+      }
+  VecRestoreArrayRead(s, &sv);
+  MPI_Allreduce(MPI_IN_PLACE, sums.data(), (int)sums.size(), MPI_DOUBLE, MPI_SUM, grid_.decomposition().comm());
+  // Thomas: row i is (face[i-1] + face[i] + outlet[i]) P_i - face[i-1] P_{i-1} - face[i] P_{i+1} = source[i]
+  std::vector<double> up(nx), rhs(nx), P(nx);
+  for (PetscInt i = 0; i < nx; ++i) {
+    const double lower = i > 0 ? face[i - 1] : 0.0, upper = i + 1 < nx ? face[i] : 0.0;
+    const double pivot = lower + upper + outlet[i] - (i > 0 ? lower * up[i - 1] : 0.0);
+    up[i] = upper / pivot;
+    rhs[i] = (source[i] + (i > 0 ? lower * rhs[i - 1] : 0.0)) / pivot;
+  }
+  for (PetscInt i = nx - 1; i >= 0; --i) P[i] = rhs[i] + (i + 1 < nx ? up[i] * P[i + 1] : 0.0);
+  PetscScalar *pv;
+  VecGetArrayWrite(p, &pv);
+  row = 0;
+  for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
+    for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
+      for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i) pv[row++] = P[i];
+  VecRestoreArrayWrite(p, &pv);
 }
 
 } // namespace fvm

@@ -31,7 +31,8 @@ public:
   };
   // Overwrite state ([u v w p] on the grid's DMDA) with the Darcy state of the medium
   // (ghosted, Medium::ghosted), the pressure solved by conjugate gradients to
-  // ||L p - s|| <= rtol ||s||. If that solve fails, state is left as it was.
+  // ||L p - s|| <= rtol ||s||, from the x-plane-averaged solution (planeAveragedGuess).
+  // If that solve fails, state is left as it was.
   // Options prefix -darcy_ (e.g. -darcy_ksp_monitor). shared: a Schur block that already
   // holds the Darcy operator for this medium (BrinkmanSchur::holdsDarcyOperator: no
   // convection, or an Oseen term too small to keep), whose L and preconditioner are then
@@ -39,6 +40,9 @@ public:
   Result compute(Vec mediumLocal, Vec state, const BrinkmanSchur *shared = nullptr) const;
 
 private:
+  struct FaceMobility;
+  // p = the solution of the x-plane-summed L p = s, spread over each plane (the CG's start).
+  void planeAveragedGuess(const FaceMobility &w, Vec s, Vec p) const;
   const mesh::Grid &grid_;
   const StaggeredAssembler &asm_;
   double pfmgContrast_;

@@ -11,6 +11,11 @@
 //      div(n u) sit at a few 1e-9 U/h however tight the pressure solve.
 //  (3) The same medium with convection: the steady solve from the Darcy start ends
 //      where the solve from rest ends (every unknown to 1e-8 of its scale).
+//  (4) A layered medium (porosity and drag varying along x only, slip sides): the
+//      x-plane-averaged start of the pressure solve is its answer, so CG takes no
+//      iteration (at rtol 1e-10), and the Darcy velocities carry the inlet's flow
+//      through every x-plane. The uniform box (1) takes none either; without the plane
+//      guess (-darcy_ksp_initial_guess_nonzero 0) it took 21.
 #include "FlowCase.h"
 #include "fvm/DarcyStart.h"
 
@@ -149,12 +154,35 @@ static void sameAnswer(Checker &ck) {
   VecDestroy(&end[1]);
 }
 
+static void layered(Checker &ck) {
+  const double Lx = 0.006, W = 0.0015, U = 0.01, mu = 1e-3;
+  const SlipChannel ch({48, 12, 10}, {Lx, W, W}, U);
+  FlowCase c(ch.g, {1000.0, mu, true}, ch.bc);
+  c.medium->forEachCell([&](double x, double, double, PetscScalar *v) {
+    const double X = x / Lx;
+    v[fvm::kN] = v[fvm::kNOld] = 0.55 + 0.35 * std::sin(7 * X) * std::sin(3 * X + 0.4);
+    v[fvm::kBeta] = X > 0.3 && X < 0.7 ? 4e6 * (1.2 + std::cos(11 * X)) : 2e4 * (1 + X);
+  });
+  fvm::DarcyStart start(*c.grid, c.solver->assembler(), 10, 1e-10, 500);
+  Vec x = c.solver->state();
+  const auto d = start.compute(c.medium->ghosted(), x);
+  say("layered: %d CG iterations\n", d.iterations);
+  ck.check(d.converged, "layered: Darcy pressure solve converged (%g its, %g)", d.iterations, 0);
+  ck.equal("layered: CG iterations after the x-plane-averaged start", d.iterations, 0);
+  const double area = W * W;
+  double worst = 0;
+  for (double q : fvm::planeFlux(c.solver->assembler(), *c.grid, *c.medium, x))
+    worst = std::max(worst, std::fabs(q - U * area) / (U * area));
+  ck.below("layered: flux through every x-plane, relative", worst, 1e-9);
+}
+
 int main(int argc, char **argv) {
   PetscInitialize(&argc, &argv, nullptr, nullptr);
   Checker ck;
   uniformBox(ck);
   heterogeneous(ck);
   sameAnswer(ck);
+  layered(ck);
   const int rc = ck.finish();
   PetscFinalize();
   return rc;
