@@ -2,8 +2,12 @@
 #include "app/Options.h"
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <cstdlib>
+#include <hdf5.h>
+#include <petscdmda.h>
 #include <petscviewerhdf5.h>
+#include <stdexcept>
 #include <sstream>
 #include <sys/stat.h>
 
@@ -130,16 +134,95 @@ void History::row(const std::vector<double> &v) {
   std::fflush(f_); // a crash later keeps every row already written
 }
 
-void writeFields(MPI_Comm comm, const std::string &dir, const std::string &stem, const std::vector<FieldSet> &fields,
-                 const double L[3], const int N[3]) {
-  const std::string h5 = dir + "/" + stem + ".h5";
-  PetscViewer v;
-  PetscViewerHDF5Open(comm, h5.c_str(), FILE_MODE_WRITE, &v);
+namespace {
+PetscInt dofOf(DM dm) {
+  PetscInt dof;
+  DMDAGetInfo(dm, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &dof, nullptr, nullptr, nullptr,
+              nullptr, nullptr);
+  return dof;
+}
+
+// Every rank's box of each field sent to rank 0, which writes it into its hyperslab
+// with HDF5's serial driver: the datasets PETSc's DMDA viewer writes ([z][y][x], a last
+// dimension for dof > 1, doubles), with no MPI-IO. (DMDA's natural ordering would
+// gather in one piece, but building its scatter cost more than the open it saves.)
+void writeFieldsGathered(MPI_Comm comm, const std::string &h5, const std::vector<FieldSet> &fields, const int N[3]) {
+  int rank, size;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const hid_t file = rank == 0 ? H5Fcreate(h5.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT) : 0;
+  int ok = file >= 0;
+  MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
+  if (!ok) throw std::runtime_error("cannot create " + h5);
+  std::vector<PetscScalar> box;
   for (auto &f : fields) {
-    PetscObjectSetName((PetscObject)f.v, f.name.c_str());
-    VecView(f.v, v);
+    const PetscInt dof = dofOf(f.dm);
+    PetscInt c[6]; // corner and extent of this rank's box: x y z, then xm ym zm
+    DMDAGetCorners(f.dm, &c[0], &c[1], &c[2], &c[3], &c[4], &c[5]);
+    const PetscScalar *a;
+    VecGetArrayRead(f.v, &a); // the owned box, x fastest, dof innermost: the dataset's order
+    if (rank != 0) {
+      MPI_Send(c, 6, MPIU_INT, 0, 0, comm);
+      MPI_Send(a, (int)(c[3] * c[4] * c[5] * dof), MPI_DOUBLE, 0, 1, comm);
+    } else {
+      const hsize_t dims[4] = {(hsize_t)N[2], (hsize_t)N[1], (hsize_t)N[0], (hsize_t)dof};
+      const int nd = dof > 1 ? 4 : 3;
+      const hid_t space = H5Screate_simple(nd, dims, nullptr);
+      const hid_t set = H5Dcreate2(file, f.name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      ok = set >= 0;
+      for (int r = 0; r < size; ++r) {
+        PetscInt b[6];
+        const PetscScalar *data = a;
+        if (r != 0) {
+          MPI_Recv(b, 6, MPIU_INT, r, 0, comm, MPI_STATUS_IGNORE);
+          box.resize((size_t)(b[3] * b[4] * b[5] * dof));
+          MPI_Recv(box.data(), (int)box.size(), MPI_DOUBLE, r, 1, comm, MPI_STATUS_IGNORE);
+          data = box.data();
+        } else
+          std::copy(c, c + 6, b);
+        const hsize_t start[4] = {(hsize_t)b[2], (hsize_t)b[1], (hsize_t)b[0], 0},
+                      count[4] = {(hsize_t)b[5], (hsize_t)b[4], (hsize_t)b[3], (hsize_t)dof};
+        if (!ok || !count[0] || !count[1] || !count[2]) continue;
+        const hid_t mem = H5Screate_simple(nd, count, nullptr);
+        ok = H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr) >= 0 &&
+             H5Dwrite(set, H5T_NATIVE_DOUBLE, mem, space, H5P_DEFAULT, data) >= 0;
+        H5Sclose(mem);
+      }
+      if (set >= 0) H5Dclose(set);
+      H5Sclose(space);
+    }
+    VecRestoreArrayRead(f.v, &a);
+    MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
+    if (!ok) {
+      if (rank == 0) H5Fclose(file);
+      throw std::runtime_error("cannot write " + f.name + " to " + h5);
+    }
   }
-  PetscViewerDestroy(&v);
+  ok = rank != 0 || H5Fclose(file) >= 0;
+  MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
+  if (!ok) throw std::runtime_error("cannot close " + h5);
+}
+} // namespace
+
+// Fields up to kGatheredFieldBytes are gathered and written by rank 0: on the benchmark
+// VM MPI-IO's first file open alone takes 12 ms (bench C's whole write: 28 -> 9 ms on 2
+// ranks); larger ones go through PETSc's parallel HDF5 viewer, each rank its own part.
+void writeFields(MPI_Comm comm, const std::string &dir, const std::string &stem, const std::vector<FieldSet> &fields,
+                 const double L[3], const int N[3], FieldsWrite how) {
+  const std::string h5 = dir + "/" + stem + ".h5";
+  double bytes = 0;
+  for (auto &f : fields) bytes += 8.0 * N[0] * N[1] * N[2] * dofOf(f.dm);
+  if (how == FieldsWrite::Gathered || (how == FieldsWrite::Auto && bytes <= kGatheredFieldBytes)) {
+    writeFieldsGathered(comm, h5, fields, N);
+  } else {
+    PetscViewer v;
+    PetscViewerHDF5Open(comm, h5.c_str(), FILE_MODE_WRITE, &v);
+    for (auto &f : fields) {
+      PetscObjectSetName((PetscObject)f.v, f.name.c_str());
+      VecView(f.v, v);
+    }
+    PetscViewerDestroy(&v);
+  }
   if (rankOf(comm) != 0) return;
   FILE *x = std::fopen((dir + "/" + stem + ".xmf").c_str(), "w");
   if (!x) return;
@@ -150,10 +233,7 @@ void writeFields(MPI_Comm comm, const std::string &dir, const std::string &stem,
                   "    <DataItem Dimensions=\"3\" Format=\"XML\">%.12g %.12g %.12g</DataItem>\n   </Geometry>\n",
                L[2] / N[2], L[1] / N[1], L[0] / N[0]);
   for (auto &f : fields) {
-    PetscInt dof;
-    DMDAGetInfo(f.dm, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &dof, nullptr, nullptr, nullptr,
-                nullptr, nullptr);
-    const bool vec = dof == 3;
+    const bool vec = dofOf(f.dm) == 3;
     std::fprintf(x, "   <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Cell\">\n", f.name.c_str(),
                  vec ? "Vector" : "Scalar");
     if (vec)

@@ -63,8 +63,12 @@ struct FieldSet {
   DM dm;
   Vec v; // dof 1 (scalar) or 3 (vector)
 };
+// How: Auto gathers to rank 0 up to kGatheredFieldBytes in all and writes in parallel
+// above; the other two force one way (both give the same file: test app_fields_file).
+enum class FieldsWrite { Auto, Gathered, Parallel };
+constexpr double kGatheredFieldBytes = 256.0 * 1024 * 1024;
 void writeFields(MPI_Comm comm, const std::string &dir, const std::string &stem, const std::vector<FieldSet> &fields,
-                 const double length[3], const int cells[3]);
+                 const double length[3], const int cells[3], FieldsWrite how = FieldsWrite::Auto);
 
 // Particles (owned by each rank, no gather) to DIR/<stem>.h5 with DIR/<stem>.xmf
 // (Polyvertex): position (n x 3), radius, velocity (n x 3, may be null), id.

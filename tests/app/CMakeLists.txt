@@ -29,3 +29,7 @@ set_tests_properties(app_accuracy_presets PROPERTIES TIMEOUT 300 LABELS "app;np2
 add_test(NAME app_restart COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/restart.py)
 set_tests_properties(app_restart PROPERTIES TIMEOUT 900 LABELS "app;np3;restart" PROCESSORS 2
   ENVIRONMENT "${FIBREPERM_TEST_ENV}")
+# The fields file both ways it is written (gathered to rank 0, or PETSc's parallel viewer).
+add_executable(test_fields_file test_fields_file.cpp)
+target_link_libraries(test_fields_file PRIVATE fibreperm_app)
+fibreperm_add_mpi_test(NAME app_fields_file COMMAND test_fields_file RANKS 1 2 3 LABELS app)
