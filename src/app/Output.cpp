@@ -205,8 +205,9 @@ void writeFieldsGathered(MPI_Comm comm, const std::string &h5, const std::vector
 } // namespace
 
 // Fields up to kGatheredFieldBytes are gathered and written by rank 0: on the benchmark
-// VM MPI-IO's first file open alone takes 12 ms (bench C's whole write: 28 -> 9 ms on 2
-// ranks); larger ones go through PETSc's parallel HDF5 viewer, each rank its own part.
+// VM MPI-IO's first file open alone takes 12 ms (bench C's fields, cell values
+// included: 24-29 -> 15-19 ms on 2 ranks); larger ones go through PETSc's parallel HDF5
+// viewer, each rank its own part.
 void writeFields(MPI_Comm comm, const std::string &dir, const std::string &stem, const std::vector<FieldSet> &fields,
                  const double L[3], const int N[3], FieldsWrite how) {
   const std::string h5 = dir + "/" + stem + ".h5";
