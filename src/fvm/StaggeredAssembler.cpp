@@ -430,6 +430,11 @@ void kernelCellRows(const Stencil &S, const InteriorTemplate &T, const FluidProp
 
 } // namespace
 
+PetscInt StaggeredAssembler::patternLength(PetscInt off) const {
+  if (!patternStart_.empty()) return patternStart_[off + 1] - patternStart_[off];
+  return matI_[0][off + 1] - matI_[0][off] + matI_[1][off + 1] - matI_[1][off];
+}
+
 double StaggeredAssembler::inletVelocity(PetscInt j, PetscInt k, double n) const {
   return bc_.inletSuperficial(grid_.centre(1, j), grid_.centre(2, k)) / n;
 }
@@ -497,16 +502,17 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
     StaggeredAssembler &self;
     bool refresh;
     std::vector<PetscScalar> vals;
+    PetscInt gen = 0; // the emitter's rows arrive in the same order at every assembly
     void row(PetscInt off, Row &r) {
-      const PetscInt np = self.patternStart_[off + 1] - self.patternStart_[off];
-      PetscScalar *fixed = self.fixedVals_.data() + self.fixedStart_[off];
-      const unsigned char *slot[2] = {self.slot_[0].data() + self.slotStart_[0][off],
-                                      self.slot_[1].data() + self.slotStart_[1][off]};
-      const PetscInt count[2] = {self.slotStart_[0][off + 1] - self.slotStart_[0][off],
-                                 self.slotStart_[1][off + 1] - self.slotStart_[1][off]};
-      if (refresh) self.fixedRhs_[off] = r.rhs[kFixedPart];
+      const PetscInt g = gen++, f0 = self.genFixedStart_[g], np = self.genFixedStart_[g + 1] - f0;
+      PetscScalar *fixed = self.fixedVals_.data() + f0;
+      const unsigned char *slot[2] = {self.slot_[0].data() + self.genSlotStart_[0][g],
+                                      self.slot_[1].data() + self.genSlotStart_[1][g]};
+      const PetscInt count[2] = {self.genSlotStart_[0][g + 1] - self.genSlotStart_[0][g],
+                                 self.genSlotStart_[1][g + 1] - self.genSlotStart_[1][g]};
+      if (refresh) self.genFixedRhs_[g] = r.rhs[kFixedPart];
       else if (!r.variable) return; // nothing variable in this row: A and b still hold it
-      b[off] = self.fixedRhs_[off] + r.rhs[kVariablePart];
+      b[off] = self.genFixedRhs_[g] + r.rhs[kVariablePart];
       if (!refresh && count[1] == 0) return; // only the right-hand side varies (the old time level)
       vals.resize(np);
       sumRow(r, slot, count, refresh, fixed, np, vals.data());
@@ -514,8 +520,7 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
     }
     void row(PetscInt off, const DenseRow &r) {
       if (!refresh && !r.variable) return; // A and b still hold it
-      const PetscInt np = self.patternStart_[off + 1] - self.patternStart_[off];
-      if (np != r.n) throw std::logic_error("StaggeredAssembler: an interior row emitted other terms than its pattern");
+      if (self.patternLength(off) != r.n) throw std::logic_error("StaggeredAssembler: an interior row emitted other terms than its pattern");
       b[off] = r.rhsFixed + r.rhsVariable; // its Fixed part is always emitted (kernelCellRows)
       if (!refresh && !r.variableMatrix) return;
       MatSetValuesRow(A, self.rowStart_ + off, r.vals);
@@ -538,28 +543,26 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
   MPI_Comm comm = grid_.decomposition().comm();
   PetscMPIInt size;
   MPI_Comm_size(comm, &size);
-  patternStart_.assign(nloc + 1, 0);
-  fixedStart_.assign(nloc + 1, 0);
-  fixedRhs_.assign(nloc, 0.0);
+  const bool split = size > 1;
+  patternStart_.assign(split ? 0 : nloc + 1, 0); // one rank: the matrix's row starts
+  genFixedStart_.assign(1, 0);
+  genFixedRhs_.clear();
   fixedVals_.clear();
   for (int p = 0; p < 2; ++p) {
     slot_[p].clear();
-    slotStart_[p].assign(nloc + 1, 0);
+    genSlotStart_[p].assign(1, 0);
     matI_[p].clear();
     matJ_[p].clear();
     matA_[p].clear();
   }
-  // Reserve beyond the largest rows seen (velocity rows with convection: about 40
-  // terms in 15 columns), so the arrays grow without copies; untouched pages cost nothing.
-  fixedVals_.reserve((size_t)nloc * 20); // generic rows only (fixedStart_)
-  slot_[0].reserve((size_t)nloc * 24);
-  slot_[1].reserve((size_t)nloc * 24);
-  const bool split = size > 1;
-  for (int p = 0; p < (split ? 2 : 1); ++p) {
-    matJ_[p].reserve((size_t)nloc * 20);
-    matA_[p].reserve((size_t)nloc * 20);
-    if (split) matI_[p].assign(nloc + 1, 0);
-  }
+  // The diagonal block's arrays are reserved beyond their largest rows (15 columns), so
+  // they grow without copies; the general emitter's rows (slots, Fixed values) and the
+  // off-rank block are a few per cent of the rows and grow as needed: each reserve
+  // touches the 2 MiB huge page its block starts in (bench C: 10 MB of 78 fewer).
+  matJ_[0].reserve((size_t)nloc * 15);
+  matA_[0].reserve((size_t)nloc * 15);
+  if (split)
+    for (int p = 0; p < 2; ++p) matI_[p].assign(nloc + 1, 0);
   // Rows go straight into the matrix's own arrays: one rank, CSR with patternStart_ as
   // its row starts; several, the diagonal block (local columns) and the rest (global
   // columns), as MatCreateMPIAIJWithSplitArrays takes them (no copy, no second pass).
@@ -580,9 +583,9 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       std::sort(g.begin(), g.end());
       g.erase(std::unique(g.begin(), g.end()), g.end());
       if (g.size() > 255) throw std::logic_error("StaggeredAssembler: more than 255 columns in a row");
-      const PetscInt p0 = self.patternStart_[off], np = (PetscInt)g.size(), f0 = self.fixedStart_[off];
-      self.patternStart_[off + 1] = p0 + np;
-      self.fixedStart_[off + 1] = f0 + np;
+      const PetscInt np = (PetscInt)g.size(), f0 = self.genFixedStart_.back();
+      if (!split) self.patternStart_[off + 1] = self.patternStart_[off] + np;
+      self.genFixedStart_.push_back(f0 + np);
       self.fixedVals_.resize(f0 + np, 0.0);
       // Each term's slot in the row, per part; terms sharing a global column add up
       // (e.g. both periodic neighbours when a direction has two cells).
@@ -591,12 +594,14 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       PetscInt count[2];
       const unsigned char *slot[2];
       for (int p = 0; p < 2; ++p) {
-        self.slotStart_[p][off + 1] = (PetscInt)self.slot_[p].size();
-        count[p] = self.slotStart_[p][off + 1] - self.slotStart_[p][off];
-        slot[p] = self.slot_[p].data() + self.slotStart_[p][off];
+        auto &start = self.genSlotStart_[p];
+        start.push_back((PetscInt)self.slot_[p].size());
+        count[p] = start[start.size() - 1] - start[start.size() - 2];
+        slot[p] = self.slot_[p].data() + start[start.size() - 2];
       }
       all.resize(np);
       sumRow(r, slot, count, true, self.fixedVals_.data() + f0, np, all.data());
+      self.genFixedRhs_.push_back(r.rhs[kFixedPart]);
       store(off, r.rhs[kFixedPart], r.rhs[kVariablePart]);
     }
     // An interior row: its columns are the template's, already in global order.
@@ -606,16 +611,12 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       for (int t = 0; t < r.n; ++t) g[t] = globalOf[r.cols[t]];
       for (int t = 1; t < r.n; ++t)
         if (g[t] <= g[t - 1]) throw std::logic_error("StaggeredAssembler: an interior row's columns are not in global order");
-      const PetscInt p0 = self.patternStart_[off], np = r.n;
-      self.patternStart_[off + 1] = p0 + np;
-      self.fixedStart_[off + 1] = self.fixedStart_[off]; // nothing stored: the kernel re-emits it
-      for (int p = 0; p < 2; ++p) self.slotStart_[p][off + 1] = (PetscInt)self.slot_[p].size();
-      all.assign(r.vals, r.vals + np);
+      if (!split) self.patternStart_[off + 1] = self.patternStart_[off] + r.n;
+      all.assign(r.vals, r.vals + r.n); // nothing stored: the kernel re-emits its Fixed part
       store(off, r.rhsFixed, r.rhsVariable);
     }
     // The row's right-hand side, and its columns g and values all into the matrix's arrays.
     void store(PetscInt off, double rhsFixed, double rhsVariable) {
-      self.fixedRhs_[off] = rhsFixed;
       b[off] = rhsFixed + rhsVariable;
       const PetscInt np = (PetscInt)g.size();
       if (!split) {

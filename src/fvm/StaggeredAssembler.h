@@ -60,16 +60,20 @@ private:
   const mesh::Grid &grid_;
   FluidProperties fluid_;
   FlowBoundary bc_;
-  // From the first assembly: row r's values are [patternStart_[r], patternStart_[r+1])
-  // in sorted global column order; its emitted Fixed (p = 0) and Variable (p = 1) terms
-  // land at slot_[p][slotStart_[p][r] .. slotStart_[p][r+1]) (indices into that row).
-  // fixedVals_/fixedRhs_: the Fixed part at the last refresh, of the rows the general
-  // emitter gives (row r's at [fixedStart_[r], fixedStart_[r+1]); the interior kernel
-  // re-emits its rows' Fixed part instead).
-  LargePageVector<PetscInt> patternStart_, fixedStart_;
+  // From the first assembly. One rank: row r's values are [patternStart_[r],
+  // patternStart_[r+1]) of the matrix's arrays, in sorted global column order; several:
+  // the two blocks' row starts (matI_) give the row's length (patternLength).
+  // The general emitter's rows, g-th in emission order (the same at every assembly):
+  // its emitted Fixed (p = 0) and Variable (p = 1) terms land at
+  // slot_[p][genSlotStart_[p][g] .. genSlotStart_[p][g+1]) (indices into the row);
+  // fixedVals_[genFixedStart_[g] .. genFixedStart_[g+1]) and genFixedRhs_[g] are its
+  // Fixed part at the last refresh (the kernel re-emits its rows' Fixed part instead, so
+  // nothing is stored per kernel row).
+  LargePageVector<PetscInt> patternStart_, genFixedStart_;
   LargePageVector<unsigned char> slot_[2];
-  LargePageVector<PetscInt> slotStart_[2];
-  LargePageVector<PetscScalar> fixedVals_, fixedRhs_;
+  LargePageVector<PetscInt> genSlotStart_[2];
+  LargePageVector<PetscScalar> fixedVals_, genFixedRhs_;
+  PetscInt patternLength(PetscInt off) const;
   // The matrix's own storage (MatCreate*AIJWithArrays; freed after it, with the
   // assembler): CSR of the diagonal block [0] (one rank: all of it, with patternStart_
   // as its row starts) and the rest [1].
