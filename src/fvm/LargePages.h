@@ -44,6 +44,14 @@ void useLargePagesForPetsc();
 // overcommit accounting, another malloc) it changes nothing; results never depend on it.
 void useLargePagesForHeap(MPI_Comm comm);
 
+// With useLargePagesForPetsc, useLargePagesForHeap also reserves as much address space
+// again for PETSc's zeroed blocks of 64 KiB and more (PetscCalloc, every Vec's array):
+// carved in order from memory never touched, they need no memset and are first touched
+// where first used (LargePages.cpp, ZeroedZone). Whether it is there, and how much of
+// it has been carved (a freed block is reused, cleared, before more is carved):
+bool zeroedZoneReserved();
+std::size_t zeroedZoneCarved();
+
 // Smallest block given its own 2 MiB-aligned, advised allocation: 2 MiB, and 32 MiB
 // once useLargePagesForHeap has advised the heap (below that, glibc then serves blocks
 // from huge pages already, packed: no rounding up to 2 MiB, which cost about 0.9 MB of
