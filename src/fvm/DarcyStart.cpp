@@ -150,10 +150,10 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
 // The x-plane means of L p = s: summed over a plane, L's rows couple plane i only to
 // planes i-1 and i+1 through the sums of their x-face coefficients (the y and z fluxes
 // of a plane-uniform p cancel), a tridiagonal system every rank solves whole. Its
-// solution P_i, spread over each plane, is exact for a medium that varies only along x
-// (a slab, a uniform box: the conjugate gradients then have nothing left to do) and
-// carries the mean pressure drop of any other, leaving CG only the three-dimensional
-// part. The test stays ||L p - s|| <= rtol ||s|| (PETSc's default with a nonzero guess).
+// solution P_i, spread over each plane, is exact where the medium, the inflow and the
+// mass source vary only along x (a slab, a uniform box: the conjugate gradients then
+// have nothing left to do), and carries the mean pressure drop otherwise, leaving CG
+// only the three-dimensional part. The test stays ||L p - s|| <= rtol ||s|| (PETSc's default with a nonzero guess).
 void DarcyStart::planeAveragedGuess(const FaceMobility &w, Vec s, Vec p) const {
   const mesh::GhostedCells G(grid_);
   const mesh::Int3 st = grid_.ownedStart(), cnt = grid_.ownedCount();

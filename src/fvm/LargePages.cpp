@@ -86,10 +86,11 @@ PetscErrorCode reallocLarge(size_t mem, int line, const char func[], const char 
   char *old = static_cast<char *>(*result);
   auto it = zone.live.find(old);
   if (it == zone.live.end()) return PETSC_ERR_MEMC;
-  void *fresh = nullptr;
+  const std::size_t capacity = it->second;
+  void *fresh = nullptr; // not zeroed: the heap
   PetscErrorCode ierr = mallocLarge(mem, PETSC_FALSE, line, func, file, &fresh);
   if (ierr || !fresh) return ierr ? ierr : PETSC_ERR_MEM;
-  std::memcpy(fresh, old, std::min(mem, it->second));
+  std::memcpy(fresh, old, std::min(mem, capacity));
   freeLarge(old, line, func, file);
   *result = fresh;
   return 0;
