@@ -150,7 +150,17 @@ void writeFieldsGathered(MPI_Comm comm, const std::string &h5, const std::vector
   int rank, size;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // a failure is reported once, below, not as HDF5's stack
+  // A failure is reported once, below, not as HDF5's error stack; the caller's
+  // handler is back when this returns or throws.
+  struct QuietHdf5 {
+    H5E_auto2_t handler = nullptr;
+    void *data = nullptr;
+    QuietHdf5() {
+      H5Eget_auto2(H5E_DEFAULT, &handler, &data);
+      H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
+    ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, handler, data); }
+  } quiet;
   const hid_t file = rank == 0 ? H5Fcreate(h5.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT) : 0;
   int ok = file >= 0;
   MPI_Bcast(&ok, 1, MPI_INT, 0, comm);

@@ -57,6 +57,11 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
   const FaceMobility w{med, darcy};
   auto n = [&w](PetscInt lc) { return w.n(lc); };
   const PetscInt nx = G.N[0];
+  const double h2 = h[0] * h[0];
+  // Per x-plane, for the start of the CG (planeAveragedGuess): the sums of L's x-face
+  // coefficients between planes i and i+1, of the outlet's half-face ones, and of s.
+  std::vector<double> sums(3 * (size_t)nx, 0.0);
+  double *face = sums.data(), *outlet = face + nx, *source = outlet + nx;
   {
     // s: the cell's net outflow must equal q V; the inlet face brings U_inlet(y, z), the
     // outlet face (p_out at h/2, as in L) adds 2 w p_out / h^2.
@@ -69,12 +74,19 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
           const PetscInt lc = G.cellLocal(i, j, k);
           double v = med[lc * kMediumDof + kMassSource];
           if (i == 0) v += bc.inletSuperficial(grid_.centre(1, j), grid_.centre(2, k)) / h[0];
-          if (i == nx - 1) v += 2 * w(lc, lc) * bc.outletPressure / (h[0] * h[0]);
+          if (i + 1 < nx) face[i] += w(lc, G.cellLocal(i + 1, j, k)) / h2;
+          else {
+            const double wo = w(lc, lc);
+            v += 2 * wo * bc.outletPressure / h2;
+            outlet[i] += 2 * wo / h2;
+          }
           sv[row] = v;
+          source[i] += v;
         }
     VecRestoreArrayWrite(s, &sv);
   }
-  planeAveragedGuess(w, s, p);
+  MPI_Allreduce(MPI_IN_PLACE, sums.data(), (int)sums.size(), MPI_DOUBLE, MPI_SUM, grid_.decomposition().comm());
+  planeAveragedGuess(face, outlet, source, p);
   PC pc;
   KSPGetPC(darcy.inner(), &pc);
   KSPSetPC(ksp_, pc); // set up by update(); L has not changed since
@@ -153,27 +165,11 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
 // solution P_i, spread over each plane, is exact where the medium, the inflow and the
 // mass source vary only along x (a slab, a uniform box: the conjugate gradients then
 // have nothing left to do), and carries the mean pressure drop otherwise, leaving CG
-// only the three-dimensional part. The test stays ||L p - s|| <= rtol ||s|| (PETSc's default with a nonzero guess).
-void DarcyStart::planeAveragedGuess(const FaceMobility &w, Vec s, Vec p) const {
-  const mesh::GhostedCells G(grid_);
+// only the three-dimensional part. The test stays ||L p - s|| <= rtol ||s|| (PETSc's
+// default with a nonzero guess).
+void DarcyStart::planeAveragedGuess(const double *face, const double *outlet, const double *source, Vec p) const {
   const mesh::Int3 st = grid_.ownedStart(), cnt = grid_.ownedCount();
-  const PetscInt nx = G.N[0];
-  const double h2 = grid_.h(0) * grid_.h(0);
-  std::vector<double> sums(3 * (size_t)nx, 0.0); // per plane: face i|i+1, the outlet's half face, s
-  double *face = sums.data(), *outlet = face + nx, *source = outlet + nx;
-  const PetscScalar *sv;
-  VecGetArrayRead(s, &sv);
-  PetscInt row = 0;
-  for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
-    for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
-      for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i, ++row) {
-        const PetscInt lc = G.cellLocal(i, j, k);
-        if (i + 1 < nx) face[i] += w(lc, G.cellLocal(i + 1, j, k)) / h2;
-        else outlet[i] += 2 * w(lc, lc) / h2;
-        source[i] += sv[row];
-      }
-  VecRestoreArrayRead(s, &sv);
-  MPI_Allreduce(MPI_IN_PLACE, sums.data(), (int)sums.size(), MPI_DOUBLE, MPI_SUM, grid_.decomposition().comm());
+  const PetscInt nx = grid_.cells()[0];
   // Thomas: row i is (face[i-1] + face[i] + outlet[i]) P_i - face[i-1] P_{i-1} - face[i] P_{i+1} = source[i]
   std::vector<double> up(nx), rhs(nx), P(nx);
   for (PetscInt i = 0; i < nx; ++i) {
@@ -185,7 +181,7 @@ void DarcyStart::planeAveragedGuess(const FaceMobility &w, Vec s, Vec p) const {
   for (PetscInt i = nx - 1; i >= 0; --i) P[i] = rhs[i] + (i + 1 < nx ? up[i] * P[i + 1] : 0.0);
   PetscScalar *pv;
   VecGetArrayWrite(p, &pv);
-  row = 0;
+  PetscInt row = 0;
   for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
     for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
       for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i) pv[row++] = P[i];

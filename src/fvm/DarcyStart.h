@@ -41,8 +41,10 @@ public:
 
 private:
   struct FaceMobility;
-  // p = the solution of the x-plane-summed L p = s, spread over each plane (the CG's start).
-  void planeAveragedGuess(const FaceMobility &w, Vec s, Vec p) const;
+  // p = the solution of the x-plane-summed L p = s (per plane: the sums of its x-face
+  // coefficients to the next plane, of the outlet's half faces and of s; every rank's
+  // whole), spread over each plane: the CG's start.
+  void planeAveragedGuess(const double *face, const double *outlet, const double *source, Vec p) const;
   const mesh::Grid &grid_;
   const StaggeredAssembler &asm_;
   double pfmgContrast_;
