@@ -195,16 +195,19 @@ std::string pressurePreconditioner(const fvm::FlowSolver &solver) {
   return schur->innerPreconditioner().empty() ? "none" : schur->innerPreconditioner();
 }
 
+std::vector<io::FieldSet> fluidFieldSets(const mesh::Grid &grid, const fvm::FlowSolver &solver,
+                                         const fvm::Medium &medium, fvm::CellFields &cells) {
+  cells.fill(solver.assembler(), grid, medium, solver.state());
+  return {{"velocity", cells.dm3, cells.velocity}, {"pressure", cells.dm1, cells.pressure},
+          {"porosity", cells.dm1, cells.porosity}};
+}
+
 void writeFluidFields(MPI_Comm comm, const std::string &dir, const mesh::Grid &grid, const fvm::FlowSolver &solver,
                       const fvm::Medium &medium, fvm::CellFields &cells) {
-  cells.fill(solver.assembler(), grid, medium, solver.state());
   const auto &g = grid.spec();
   const double L[3] = {g.length[0], g.length[1], g.length[2]};
   const int N[3] = {g.cells[0], g.cells[1], g.cells[2]};
-  writeFields(comm, dir, "fields",
-              {{"velocity", cells.dm3, cells.velocity}, {"pressure", cells.dm1, cells.pressure},
-               {"porosity", cells.dm1, cells.porosity}},
-              L, N);
+  io::writeFields(comm, dir, "fields", fluidFieldSets(grid, solver, medium, cells), L, N);
 }
 
 } // namespace app

@@ -4,6 +4,7 @@
 #include "fvm/FlowDiagnostics.h"
 #include "fvm/FlowSolver.h"
 #include "fvm/Medium.h"
+#include "io/FieldFile.h"
 #include "mesh/Grid.h"
 
 namespace app {
@@ -29,8 +30,11 @@ std::string preconditionerLines(const fvm::FlowSolver &solver);
 // -flow_schur selfp, "none" without a field split.
 std::string pressurePreconditioner(const fvm::FlowSolver &solver);
 
-// Cell-centred velocity, pressure and porosity of the current state to
-// DIR/fields.h5 + fields.xmf (fills `cells` from the state first).
+// Cell-centred velocity, pressure and porosity of the current state (fills `cells`
+// from the state first): the fields of fields.h5 and of every fields_series step.
+std::vector<io::FieldSet> fluidFieldSets(const mesh::Grid &grid, const fvm::FlowSolver &solver,
+                                         const fvm::Medium &medium, fvm::CellFields &cells);
+// The same to DIR/fields.h5 + fields.xmf.
 void writeFluidFields(MPI_Comm comm, const std::string &dir, const mesh::Grid &grid, const fvm::FlowSolver &solver,
                       const fvm::Medium &medium, fvm::CellFields &cells);
 

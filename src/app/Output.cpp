@@ -1,15 +1,13 @@
 #include "app/Output.h"
 #include "app/Options.h"
 #include "io/RankZeroH5.h"
+#include "io/TextFile.h"
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <cstdio>
 #include <algorithm>
 #include <cstdlib>
-#include <hdf5.h>
-#include <petscdmda.h>
-#include <petscviewerhdf5.h>
 #include <stdexcept>
 #include <sstream>
 #include <sys/stat.h>
@@ -51,18 +49,6 @@ void shareFailure(MPI_Comm comm, std::string why, const std::string &path) {
   throw io::IoError("cannot write " + path + ": " + why);
 }
 std::string systemError() { return std::strerror(errno ? errno : EIO); }
-// A small text file written by rank 0; every rank learns whether it was (collective).
-void writeText(MPI_Comm comm, const std::string &path, const std::string &text) {
-  std::string why;
-  if (rankOf(comm) == 0) {
-    errno = 0;
-    FILE *f = std::fopen(path.c_str(), "w");
-    bool ok = f && std::fputs(text.c_str(), f) >= 0 && std::fflush(f) == 0;
-    if (!ok) why = std::strerror(errno ? errno : EIO);
-    if (f && std::fclose(f) != 0 && ok) why = std::strerror(errno ? errno : EIO);
-  }
-  shareFailure(comm, why, path);
-}
 void mkdirs(const std::string &p) {
   std::string cur;
   std::stringstream ss(p);
@@ -113,13 +99,7 @@ OutputDir::OutputDir(MPI_Comm comm, const std::string &dir) : comm_(comm), dir_(
   if (!ok) throw InputError("-output_dir: cannot create directory '" + dir + "'");
 }
 
-void OutputDir::writeSummary(const Json &j) const {
-  const std::string tmp = file("summary.json.tmp");
-  writeText(comm_, tmp, j.str());
-  std::string why;
-  if (rankOf(comm_) == 0 && std::rename(tmp.c_str(), file("summary.json").c_str()) != 0) why = systemError();
-  shareFailure(comm_, why, file("summary.json"));
-}
+void OutputDir::writeSummary(const Json &j) const { io::writeTextFile(comm_, file("summary.json"), j.str()); }
 
 History::History(MPI_Comm comm, const std::string &path, const std::vector<std::string> &cols, double keepUntil)
     : comm_(comm), path_(path), ncol_(cols.size()) {
@@ -163,95 +143,6 @@ void History::row(const std::vector<double> &v) {
     if (!(ok && std::fprintf(f_, "\n") >= 0 && std::fflush(f_) == 0)) why = systemError();
   }
   shareFailure(comm_, why, path_);
-}
-
-namespace {
-PetscInt dofOf(DM dm) {
-  PetscInt dof;
-  DMDAGetInfo(dm, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &dof, nullptr, nullptr, nullptr,
-              nullptr, nullptr);
-  return dof;
-}
-
-} // namespace
-
-// Rank 0 creates the file and writes each field, the other ranks sending it their box:
-// the datasets PETSc's DMDA viewer writes, with no MPI-IO, and a failure on the disk
-// stops every rank at the same call (io::RankZeroH5).
-void writeFields(MPI_Comm comm, const std::string &dir, const std::string &stem, const std::vector<FieldSet> &fields,
-                 const double L[3], const int N[3]) {
-  {
-    io::RankZeroH5 f(comm, dir + "/" + stem + ".h5");
-    for (auto &fs : fields) f.dmda(fs.name, fs.dm, fs.v);
-    f.close();
-  }
-  std::string x = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"fluid\" GridType=\"Uniform\">\n";
-  char b[1024];
-  std::snprintf(b, sizeof b, "   <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"%d %d %d\"/>\n", N[2] + 1, N[1] + 1,
-                N[0] + 1);
-  x += b;
-  std::snprintf(b, sizeof b,
-                "   <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
-                "    <DataItem Dimensions=\"3\" Format=\"XML\">0 0 0</DataItem>\n"
-                "    <DataItem Dimensions=\"3\" Format=\"XML\">%.12g %.12g %.12g</DataItem>\n   </Geometry>\n",
-                L[2] / N[2], L[1] / N[1], L[0] / N[0]);
-  x += b;
-  for (auto &f : fields) {
-    const bool vec = dofOf(f.dm) == 3;
-    std::snprintf(b, sizeof b,
-                  "   <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Cell\">\n"
-                  "    <DataItem Dimensions=\"%d %d %d%s\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s.h5:/%s</DataItem>\n"
-                  "   </Attribute>\n",
-                  f.name.c_str(), vec ? "Vector" : "Scalar", N[2], N[1], N[0], vec ? " 3" : "", stem.c_str(),
-                  f.name.c_str());
-    x += b;
-  }
-  x += "  </Grid>\n </Domain>\n</Xdmf>\n";
-  writeText(comm, dir + "/" + stem + ".xmf", x);
-}
-
-void writeParticles(MPI_Comm comm, const std::string &dir, const std::string &stem, int n, const double *x,
-                    const double *r, const double *v, const int64_t *id) {
-  long long total = 0, mine = n;
-  MPI_Allreduce(&mine, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
-  {
-    io::RankZeroH5 f(comm, dir + "/" + stem + ".h5");
-    std::vector<double> col(n);
-    auto put = [&](const char *name, int bs, const double *a) {
-      if (a) {
-        f.rows(name, a, n, bs);
-        return;
-      }
-      col.assign((size_t)n * bs, 0.0);
-      f.rows(name, col.data(), n, bs);
-    };
-    put("position", 3, x);
-    put("radius", 1, r);
-    put("velocity", 3, v);
-    std::vector<double> ids((size_t)n, 0.0);
-    for (int i = 0; id && i < n; ++i) ids[i] = (double)id[i];
-    put("id", 1, ids.data());
-    f.close();
-  }
-  std::string t = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"particles\" GridType=\"Uniform\">\n";
-  char b[1024];
-  std::snprintf(b, sizeof b,
-                "   <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%lld\"/>\n"
-                "   <Geometry GeometryType=\"XYZ\">\n    <DataItem Dimensions=\"%lld 3\" NumberType=\"Float\" "
-                "Precision=\"8\" Format=\"HDF\">%s.h5:/position</DataItem>\n   </Geometry>\n",
-                total, total, stem.c_str());
-  t += b;
-  const char *attrs[][2] = {{"radius", "Scalar"}, {"velocity", "Vector"}, {"id", "Scalar"}};
-  for (auto &a : attrs) {
-    const bool vec = std::string(a[1]) == "Vector";
-    std::snprintf(b, sizeof b,
-                  "   <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n    <DataItem Dimensions=\"%lld%s\" "
-                  "NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s.h5:/%s</DataItem>\n   </Attribute>\n",
-                  a[0], a[1], total, vec ? " 3" : "", stem.c_str(), a[0]);
-    t += b;
-  }
-  t += "  </Grid>\n </Domain>\n</Xdmf>\n";
-  writeText(comm, dir + "/" + stem + ".xmf", t);
 }
 
 } // namespace app

@@ -1,7 +1,7 @@
 #pragma once
-// Results a script can read: summary.json (one object), history.csv (one row
-// per output step), and fields in HDF5 with an XDMF index for ParaView.
-#include <petscdmda.h>
+// Results a script can read: summary.json (one object) and history.csv (one row
+// per output step). Fields, particles and series in HDF5: src/io.
+#include <mpi.h>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -60,21 +60,5 @@ private:
   size_t ncol_;
   bool continued_ = false;
 };
-
-// Cell fields of one DMDA grid written to DIR/<stem>.h5 with DIR/<stem>.xmf.
-struct FieldSet {
-  std::string name;
-  DM dm;
-  Vec v; // dof 1 (scalar) or 3 (vector)
-};
-// Collective; written by rank 0 (io::RankZeroH5) in the layout of PETSc's DMDA viewer.
-// A failed write throws io::IoError on every rank, naming the file and the reason.
-void writeFields(MPI_Comm comm, const std::string &dir, const std::string &stem, const std::vector<FieldSet> &fields,
-                 const double length[3], const int cells[3]);
-
-// Particles (each rank its own n) to DIR/<stem>.h5 with DIR/<stem>.xmf (Polyvertex):
-// position (N x 3), radius, velocity (N x 3; zeros if v is null), id; collective, as above.
-void writeParticles(MPI_Comm comm, const std::string &dir, const std::string &stem, int n, const double *x,
-                    const double *r, const double *v, const int64_t *id);
 
 } // namespace app

@@ -434,6 +434,11 @@ void DemSystem::computeForces(double dt) {
   const V3 *cF = pairs_.Fb.data(), *cTa = pairs_.Ta.data(), *cTb = pairs_.Tb.data();
   const int nwall = (int)wallDim_.size();
   const double alpha = cfg_.dampingCoefficient;
+  const bool rec = recordParts_;
+  if (rec) {
+    bondForce_.assign(nl, V3{});
+    contactForce_.assign(nl, V3{});
+  }
   for (int i = 0; i < nl; ++i) {
     V3 F{}, T{};
     if (cfg_.bonds)
@@ -442,6 +447,7 @@ void DemSystem::computeForces(double dt) {
         if (be[e] & 1) { F += b.Fb; T += b.Tb; }
         else { F -= b.Fb; T += b.Ta; }
       }
+    if (rec) bondForce_[i] = F;
     if (cfg_.contacts) {
       for (int e = cs[i]; e < cs[i + 1]; ++e) {
         const int k = ce[e] >> 1;
@@ -463,6 +469,7 @@ void DemSystem::computeForces(double dt) {
         T += cross(arm, Fw);
       }
     }
+    if (rec) contactForce_[i] = F - bondForce_[i];
     F += P_.fext[i];
     if (cfg_.gravity) F += P_.m[i] * cfg_.gravityAccel;
     if (cfg_.damping) {

@@ -122,6 +122,13 @@ public:
   // gid, of its intact bonds (zero without one). Valid between steps.
   void fibreAxes(std::vector<V3> &out) const;
 
+  // While on, each force evaluation keeps, per owned particle, the sum of its bond
+  // forces and of its contact forces (particles and walls), in local order: valid
+  // until the next step rebuilds the lists (for output).
+  void recordForceParts(bool on) { recordParts_ = on; }
+  const std::vector<V3> &bondForces() const { return bondForce_; }
+  const std::vector<V3> &contactForces() const { return contactForce_; }
+
   // --- diagnostics (collective) ---
   Energies energies() const;
   GlobalCounts counts() const;
@@ -158,6 +165,8 @@ private:
   void prepare();
   void rebuild();
   void computeForces(double dt);
+  bool recordParts_ = false;
+  std::vector<V3> bondForce_, contactForce_;
   void integrateFirst();
   void integrateSecond();
   double computeCriticalTimeStep() const;

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstring>
 #include <functional>
+#include <unistd.h>
 #include <vector>
 
 namespace io {
@@ -37,7 +38,7 @@ std::string lastSystemError() {
   return stack.empty() ? "unknown error" : stack;
 }
 
-RankZeroH5::RankZeroH5(MPI_Comm comm, const std::string &path) : comm_(comm), path_(path) {
+RankZeroH5::RankZeroH5(MPI_Comm comm, const std::string &path, Mode mode) : comm_(comm), path_(path) {
   MPI_Comm_rank(comm, &rank_);
   MPI_Comm_size(comm, &size_);
   bool ok = true;
@@ -47,11 +48,14 @@ RankZeroH5::RankZeroH5(MPI_Comm comm, const std::string &path) : comm_(comm), pa
     savedFunc_ = reinterpret_cast<void *>(f);
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     errno = 0;
-    file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (mode == Mode::Append && access(path.c_str(), F_OK) == 0)
+      file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    else
+      file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     ok = note(file_ >= 0);
   }
   try {
-    agree(ok, "cannot create it");
+    agree(ok, mode == Mode::Append ? "cannot open it" : "cannot create it");
   } catch (...) { // no destructor runs for a constructor that throws
     release();
     throw;
@@ -75,23 +79,23 @@ bool RankZeroH5::note(bool ok) {
 }
 
 long long RankZeroH5::createDataset(const std::string &name, int rank, const unsigned long long *dims,
-                                    long long &space) {
+                                    long long &space, long long type) {
   const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(lcpl, 1); // parents such as /fluid are made on the way
   std::vector<hsize_t> d(dims, dims + rank);
   space = H5Screate_simple(rank, d.data(), nullptr);
-  const hid_t set = H5Dcreate2((hid_t)file_, name.c_str(), H5T_NATIVE_DOUBLE, (hid_t)space, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t set = H5Dcreate2((hid_t)file_, name.c_str(), (hid_t)type, (hid_t)space, lcpl, H5P_DEFAULT, H5P_DEFAULT);
   H5Pclose(lcpl);
   note(set >= 0);
   return set;
 }
 
 bool RankZeroH5::writeSlab(long long set, long long space, int rank, const unsigned long long *start,
-                           const unsigned long long *count, const double *data) {
+                           const unsigned long long *count, const void *data, long long type) {
   std::vector<hsize_t> s0(start, start + rank), n(count, count + rank);
   const hid_t mem = H5Screate_simple(rank, n.data(), nullptr);
   const bool ok = note(H5Sselect_hyperslab((hid_t)space, H5S_SELECT_SET, s0.data(), nullptr, n.data(), nullptr) >= 0) &&
-                  note(H5Dwrite((hid_t)set, H5T_NATIVE_DOUBLE, mem, (hid_t)space, H5P_DEFAULT, data) >= 0);
+                  note(H5Dwrite((hid_t)set, (hid_t)type, mem, (hid_t)space, H5P_DEFAULT, data) >= 0);
   H5Sclose(mem);
   return ok;
 }
@@ -183,7 +187,7 @@ void RankZeroH5::dmda(const std::string &name, DM dm, Vec v) {
                                         (unsigned long long)dof};
     const int nd = dof > 1 ? 4 : 3;
     long long space = -1;
-    const long long set = createDataset(name, nd, dims, space);
+    const long long set = createDataset(name, nd, dims, space, H5T_NATIVE_DOUBLE);
     ok = set >= 0;
     std::vector<PetscScalar> box;
     // Every rank's box is received even after a failure, so no rank is left sending.
@@ -202,7 +206,7 @@ void RankZeroH5::dmda(const std::string &name, DM dm, Vec v) {
                                count[4] = {(unsigned long long)b[5], (unsigned long long)b[4],
                                            (unsigned long long)b[3], (unsigned long long)dof};
       if (!ok || !count[0] || !count[1] || !count[2]) continue;
-      ok = writeSlab(set, space, nd, start, count, data);
+      ok = writeSlab(set, space, nd, start, count, data, H5T_NATIVE_DOUBLE);
     }
     ok = closeDataset(set, space) && ok;
   }
@@ -211,47 +215,66 @@ void RankZeroH5::dmda(const std::string &name, DM dm, Vec v) {
 }
 
 void RankZeroH5::rows(const std::string &name, const double *data, long long rows, int columns) {
+  rowsOf(name, data, rows, columns, sizeof(double), MPI_DOUBLE, H5T_NATIVE_DOUBLE);
+}
+
+void RankZeroH5::rows(const std::string &name, const long long *data, long long rows, int columns) {
+  rowsOf(name, data, rows, columns, sizeof(long long), MPI_LONG_LONG, H5T_NATIVE_LLONG);
+}
+
+void RankZeroH5::rowsOf(const std::string &name, const void *data, long long rows, int columns, size_t bytes,
+                        MPI_Datatype mpi, long long type) {
   std::vector<long long> counts(rank_ == 0 ? size_ : 0);
   MPI_Gather(&rows, 1, MPI_LONG_LONG, counts.data(), 1, MPI_LONG_LONG, 0, comm_);
   long long total = 0;
   for (long long n : counts) total += n;
   MPI_Bcast(&total, 1, MPI_LONG_LONG, 0, comm_);
   if (total == 0) return; // HDF5 cannot hold an empty dataset
+  const char *mine = static_cast<const char *>(data);
   bool ok = true;
   if (rank_ != 0) {
     const long long piece = kPieceRows * columns;
     for (long long at = 0, words = rows * columns; at < words; at += piece)
-      MPI_Send(data + at, (int)std::min(piece, words - at), MPI_DOUBLE, 0, 2, comm_);
+      MPI_Send(mine + at * bytes, (int)std::min(piece, words - at), mpi, 0, 2, comm_);
   } else {
     errno = 0;
     const unsigned long long dims[2] = {(unsigned long long)total, (unsigned long long)columns};
     const int nd = columns > 1 ? 2 : 1;
     long long space = -1;
-    const long long set = createDataset(name, nd, dims, space);
+    const long long set = createDataset(name, nd, dims, space, type);
     ok = set >= 0;
-    std::vector<double> buffer;
+    std::vector<char> buffer;
     const long long piece = kPieceRows * columns; // whole rows
     long long row0 = 0; // first row of the rank being written
     for (int r = 0; r < size_; ++r) {
       const long long words = counts[r] * columns;
       for (long long at = 0; at < words; at += piece) {
         const long long n = std::min(piece, words - at);
-        const double *src = data + at;
+        const char *src = mine + at * bytes;
         if (r != 0) {
-          buffer.resize((size_t)n);
-          MPI_Recv(buffer.data(), (int)n, MPI_DOUBLE, r, 2, comm_, MPI_STATUS_IGNORE);
+          buffer.resize((size_t)n * bytes);
+          MPI_Recv(buffer.data(), (int)n, mpi, r, 2, comm_, MPI_STATUS_IGNORE);
           src = buffer.data();
         }
         if (!ok) continue;
         const unsigned long long start[2] = {(unsigned long long)(row0 + at / columns), 0},
                                  count[2] = {(unsigned long long)(n / columns), (unsigned long long)columns};
-        ok = writeSlab(set, space, nd, start, count, src);
+        ok = writeSlab(set, space, nd, start, count, src, type);
       }
       row0 += counts[r];
     }
     ok = closeDataset(set, space) && ok;
   }
   agree(ok, "dataset " + name);
+}
+
+void RankZeroH5::remove(const std::string &name) {
+  bool ok = true;
+  if (rank_ == 0 && H5Lexists((hid_t)file_, name.c_str(), H5P_DEFAULT) > 0) {
+    errno = 0;
+    ok = note(H5Ldelete((hid_t)file_, name.c_str(), H5P_DEFAULT) >= 0);
+  }
+  agree(ok, "removing " + name);
 }
 
 void RankZeroH5::close() {

@@ -27,8 +27,10 @@ std::string lastSystemError();
 
 class RankZeroH5 {
 public:
-  // Collective: rank 0 creates (truncates) `path`.
-  RankZeroH5(MPI_Comm comm, const std::string &path);
+  enum class Mode { Create, Append };
+  // Collective: rank 0 creates (truncates) `path`, or with Append opens it for
+  // writing (creating it if it does not exist).
+  RankZeroH5(MPI_Comm comm, const std::string &path, Mode mode = Mode::Create);
   // Closes the file if close() was not reached (after an error); never throws.
   ~RankZeroH5();
   RankZeroH5(const RankZeroH5 &) = delete;
@@ -45,18 +47,29 @@ public:
   // Collective. Each rank's `rows` rows of `columns` doubles, concatenated in rank
   // order; `columns` == 1 gives a one-dimensional dataset. No dataset when all are empty.
   void rows(const std::string &name, const double *data, long long rows, int columns);
+  // Collective. The same with 64-bit integers (connectivity, ids).
+  void rows(const std::string &name, const long long *data, long long rows, int columns);
+  // Collective. Removes the link `name` (a group or dataset) if it exists.
+  void remove(const std::string &name);
+  // Rank 0's file handle (hid_t; -1 elsewhere), for reading what the file holds.
+  long long handle() const { return file_; }
   // Collective. Closes the file (HDF5 flushes here: a full disk often shows only now).
   void close();
   const std::string &path() const { return path_; }
+  MPI_Comm comm() const { return comm_; }
 
 private:
   // Collective: rank 0's ok shared; throws IoError naming the file and `what` if false.
   void agree(bool ok, const std::string &what);
   // Rank 0's dataset pieces (hid_t as long long, so the header needs no hdf5.h): a
   // dataset of doubles with its file space, one hyperslab of it written, and both closed.
-  long long createDataset(const std::string &name, int rank, const unsigned long long *dims, long long &space);
+  long long createDataset(const std::string &name, int rank, const unsigned long long *dims, long long &space,
+                          long long type);
   bool writeSlab(long long set, long long space, int rank, const unsigned long long *start,
-                 const unsigned long long *count, const double *data);
+                 const unsigned long long *count, const void *data, long long type);
+  // rows() for either element type: MPI and HDF5 types given as handles.
+  void rowsOf(const std::string &name, const void *data, long long rows, int columns, size_t bytes, MPI_Datatype mpi,
+              long long type);
   bool closeDataset(long long set, long long space);
   // Closes the file and gives HDF5 its error printing back (rank 0); idempotent.
   void release();

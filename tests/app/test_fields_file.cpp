@@ -1,9 +1,9 @@
-// The fields file (app::writeFields, written by rank 0 through io::RankZeroH5) against
+// The fields file (io::writeFields, written by rank 0 through io::RankZeroH5) against
 // PETSc's own parallel DMDA viewer: both files, read back, must hold every cell's value
 // of a scalar and a vector field at its place ([z][y][x], then the component), and
-// PETSc's VecLoad must read app::writeFields' file back exactly (the checkpoint relies
+// PETSc's VecLoad must read io::writeFields' file back exactly (the checkpoint relies
 // on it), on 1, 2 and 3 ranks (so each rank's box lands in its hyperslab).
-#include "app/Output.h"
+#include "io/FieldFile.h"
 #include "../common/Checker.h"
 #include <hdf5.h>
 #include <petscdmda.h>
@@ -86,12 +86,12 @@ int main(int argc, char **argv) {
     MPI_Bcast(dir, sizeof dir, MPI_CHAR, 0, PETSC_COMM_WORLD);
     DM d1 = makeDM(1), d3 = makeDM(3);
     Vec p = filled(d1, 1), u = filled(d3, 3);
-    const std::vector<app::FieldSet> fields = {{"velocity", d3, u}, {"pressure", d1, p}};
+    const std::vector<io::FieldSet> fields = {{"velocity", d3, u}, {"pressure", d1, p}};
     const double L[3] = {0.7, 0.5, 0.4};
     for (const char *stem : {"fibreperm", "petsc"}) {
       const std::string base = std::string(dir) + "/" + stem;
       if (!std::strcmp(stem, "fibreperm"))
-        app::writeFields(PETSC_COMM_WORLD, dir, stem, fields, L, N);
+        io::writeFields(PETSC_COMM_WORLD, dir, stem, fields, L, N);
       else { // the reference: PETSc's DMDA viewer, each rank its own part through MPI-IO
         PetscViewer v;
         PetscViewerHDF5Open(PETSC_COMM_WORLD, (base + ".h5").c_str(), FILE_MODE_WRITE, &v);

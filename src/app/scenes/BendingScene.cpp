@@ -5,21 +5,27 @@
 //
 // One fluid step of k DEM steps (k = -couple_interval, shortened so that steps end
 // on every output, checkpoint and the end time), through couple::Coupler:
-//   1. void fraction from the particle positions (transient: q = -dn/dt)
-//   2. the fluid at the particles, the forces, and their reaction into the medium
-//   3. one backward-Euler fluid step
-//   4. the forces re-sampled with the new fluid state and frozen in each particle;
+//   1. the reaction of the forces at the current state into the medium
+//   2. one backward-Euler fluid step
+//   3. the forces re-sampled with the new fluid state and frozen in each particle;
 //      every DEM step relaxes the drag exactly against the particle's velocity
-//   5. k DEM steps.
+//   4. k DEM steps
+//   5. void fraction from the new positions (transient: q = -dn/dt) and the fluid
+//      forces there: the state at the step's end, which outputs, snapshots and
+//      checkpoints hold and the next step's reaction starts from.
 // docs/bending.md explains the choices.
 #include "app/BundleOptions.h"
 #include "app/DemOptions.h"
 #include "app/FluidOptions.h"
+#include "app/ParticleOutput.h"
 #include "app/Scene.h"
 #include "couple/Coupler.h"
 #include "dem/FibreBuilder.h"
 #include "fvm/FlowDiagnostics.h"
 #include "io/Checkpoint.h"
+#include "io/Series.h"
+#include "io/TextFile.h"
+#include <sstream>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -66,7 +72,23 @@ public:
                             0);
     endTime_ = opt.real("-end_time", 0.02, "s", "simulated time (reached to within one DEM step)", 0.0, 1e300, true);
     outInterval_ = opt.real("-output_interval", 0.0, "s",
-                            "simulated time between history rows (fluid steps end on them); 0: every fluid step", 0.0);
+                            "simulated time between history rows and series steps (fluid steps end on them); 0: "
+                            "history every fluid step, no series",
+                            0.0);
+    {
+      const std::string kinds =
+          opt.text("-output_series", "particles,fields,bonds",
+                   "what is written at every -output_interval (> 0) to DIR/<kind>_series.h5 with an XDMF temporal "
+                   "collection <kind>_series.xmf: a comma list of particles, fields, bonds, or none");
+      std::stringstream ss(kinds);
+      for (std::string k; std::getline(ss, k, ',');) {
+        if (k == "particles") series_.particles = true;
+        else if (k == "fields") series_.fields = true;
+        else if (k == "bonds") series_.bonds = true;
+        else if (k != "none")
+          throw InputError("-output_series: unknown kind '" + k + "' (a comma list of particles, fields, bonds, or none)");
+      }
+    }
     bundle_.readVoidFraction(opt);
     coupling_.readCoupling(opt);
     damping_ = opt.real("-damping_coefficient", 0.7, "", "local damping alpha (with effect 'damping')", 0.0, 1.0, false);
@@ -151,11 +173,13 @@ public:
       if (std::fabs(dem_->timeStep() / rs.dem.dt - 1) < 1e-12) originStep_ = 0, originTime_ = 0; // the same clock
     } else {
       nGlobal_ = dem::addBundle(*dem_, f, layout_, 0.0);
+      dem_->recordForceParts(true); // the start state's outputs hold the bond forces too
       try {
         dem_->setup(fibre_.dt);
       } catch (const std::invalid_argument &e) {
         throw InputError(e.what());
       }
+      dem_->recordForceParts(false);
     }
     dtDem_ = dem_->timeStep();
 
@@ -261,28 +285,25 @@ public:
       return false;
     };
     const long firstStep = dem_->stepCount();
-    // Time the particles moved since the last void fraction (the last fluid step's).
-    double moved = lastFluidDt_ > 0 ? lastFluidDt_ : interval_ * dtDem_;
+    // The forces at the start: the fluid at the particles (the void fraction of set-up).
+    PetscLogStagePush(ctx.effects.stage("drag"));
+    coupler_->sampleForces(couple::viewOf(dem_->particles(), &axes_), *solver_, *medium_);
+    PetscLogStagePop();
+    openSeries(ctx, restarted);
+    // A restart continues the series after the checkpoint's time, whose step (written
+    // before the checkpoint) is in the series already.
+    if (!restarted) writeSeriesStep(timeAt(dem_->stepCount()));
     while (dem_->stepCount() < endStep_) {
       const long now = dem_->stepCount(), next = nextBoundary(now);
       const int k = (int)(next - now);
       const double dtFluid = k * dtDem_;
+      const bool output = outInterval_ > 0 && (isEvent(next, outInterval_) || next == endStep_);
       ++fluidSteps;
-      // 1-2: void fraction, forces with the current fluid, exchange into the medium.
+      // 1: the forces' reaction into the medium.
       PetscLogStagePush(ctx.effects.stage("drag"));
-      try { // moved particles can overfill cells beyond what the floor can place
-        dem_->fibreAxes(axes_);
-        const couple::ParticleView view = couple::viewOf(dem_->particles(), &axes_);
-        // The porosity changed over the last DEM sub-steps: that interval sets dn/dt.
-        vfReport_ = coupler_->voidFraction(view, *medium_, couple::PorosityUpdate::Transient, moved);
-        coupler_->sampleForces(view, *solver_, *medium_);
-        coupler_->deposit(view, *medium_);
-      } catch (const std::exception &e) {
-        PetscLogStagePop();
-        return keepLastGood("void fraction at fluid step " + std::to_string(fluidSteps) + ": " + e.what());
-      }
+      coupler_->deposit(couple::viewOf(dem_->particles(), &axes_), *medium_);
       PetscLogStagePop();
-      // 3: one fluid step.
+      // 2: one fluid step.
       PetscLogStagePush(ctx.effects.stage("flow"));
       auto rep = solver_->step(*medium_, dtFluid);
       PetscLogStagePop();
@@ -291,16 +312,19 @@ public:
       linear += rep.linearIterations;
       maxPicard = std::max(maxPicard, rep.picardIterations);
       maxCfl = std::max(maxCfl, solver_->convectiveRate() * dtFluid);
-      // 4: forces with the new fluid velocity, frozen over the DEM sub-steps.
+      // 3: forces with the new fluid velocity, frozen over the DEM sub-steps.
       PetscLogStagePush(ctx.effects.stage("drag"));
       coupler_->sampleForces(couple::viewOf(dem_->particles(), &axes_), *solver_, *medium_);
       coupler_->freeze(dem_->particles(), dtDem_);
       PetscLogStagePop();
-      // 5: DEM.
+      // 4: DEM; the last step keeps its bond and contact forces for the outputs.
       PetscLogStagePush(ctx.effects.stage("motion"));
-      dem_->run(k);
+      const bool last = output || next == endStep_;
+      dem_->run(last ? k - 1 : k);
+      dem_->recordForceParts(last);
+      if (last) dem_->run(1);
+      dem_->recordForceParts(false);
       PetscLogStagePop();
-      moved = dtFluid;
       const double time = timeAt(dem_->stepCount());
       tipDisplacement(ctx.comm, tipMax, tipMean);
       if (!std::isfinite(tipMax) || !std::isfinite(tipMean) || tipMax > fibreSpec_.length)
@@ -313,8 +337,22 @@ public:
         return keepLastGood("diverged at t = " + fmt(time) + " s (fluid step " + std::to_string(fluidSteps) +
                             ", DEM step " + std::to_string(dem_->stepCount()) +
                             "): a particle speed is not a number; reduce -dem_dt (or -dem_dt_safety) or -couple_interval");
+      // 5: the void fraction at the new positions (the porosity changed over the DEM
+      // sub-steps: that interval sets dn/dt) and the forces there.
+      PetscLogStagePush(ctx.effects.stage("drag"));
+      try { // moved particles can overfill cells beyond what the floor can place
+        dem_->fibreAxes(axes_);
+        const couple::ParticleView view = couple::viewOf(dem_->particles(), &axes_);
+        vfReport_ = coupler_->voidFraction(view, *medium_, couple::PorosityUpdate::Transient, dtFluid);
+        coupler_->sampleForces(view, *solver_, *medium_);
+      } catch (const std::exception &e) {
+        PetscLogStagePop();
+        return keepLastGood("void fraction after fluid step " + std::to_string(fluidSteps) + ": " + e.what());
+      }
+      PetscLogStagePop();
       const long at = dem_->stepCount();
       if (outInterval_ <= 0 || isEvent(at, outInterval_) || at == endStep_) hist.row({time, tipMax, tipMean});
+      if (output) writeSeriesStep(time);
       const double c0 = MPI_Wtime();
       lastFluidDt_ = dtFluid;
       snapshot_->capture(record(fluidSteps, at, time), solver_->state(), medium_->global(), *dem_);
@@ -334,12 +372,20 @@ public:
       }
     }
 
+    // The final state: particles with the forces of step 5, bonds as line segments.
     {
-      const dem::Particles &Pw = dem_->particles();
-      static_assert(sizeof(dem::V3) == 3 * sizeof(double), "V3 is three packed doubles");
-      const bool any = Pw.nlocal > 0; // a rank may own no particles
-      writeParticles(ctx.comm, ctx.out.path(), "particles", Pw.nlocal, any ? &Pw.x[0].x : nullptr, Pw.r.data(),
-                     any ? &Pw.v[0].x : nullptr, Pw.gid.data());
+      const DemColumns dc = demColumns();
+      io::writeParticleFile(ctx.comm, ctx.out.path(), "particles", dem_->particles().nlocal, particleColumns(dc));
+      io::RankZeroH5 f(ctx.comm, ctx.out.file("bonds.h5"));
+      const std::string grid = writeBondLines(f, "bonds.h5", "", bondLines(ctx.comm, *dem_, *grid_));
+      f.close();
+      io::writeTextFile(ctx.comm, ctx.out.file("bonds.xmf"), io::xdmfFile(grid));
+    }
+    double fluidForce[3] = {0, 0, 0}; // the sum over the particles of the forces written
+    {
+      const std::vector<double> &tot = coupler_->forces().total;
+      for (size_t i = 0; i < tot.size(); ++i) fluidForce[i % 3] += tot[i];
+      MPI_Allreduce(MPI_IN_PLACE, fluidForce, 3, MPI_DOUBLE, MPI_SUM, ctx.comm);
     }
     // Beam theory with the fluid load per length measured at the end: per fibre, the
     // fluid force on its free spheres over the length from the clamp.
@@ -376,8 +422,7 @@ public:
             "-> q L^4/(8 E I) = %.5g m (%+.2f %%), discrete-load beam %.5g m\n",
             tipMax, tipX, qMean, qDrag, theory, theory != 0 ? 100 * (tipX / theory - 1) : 0.0, disc);
 
-    fvm::CellFields cells(*grid_);
-    writeFluidFields(ctx.comm, ctx.out.path(), *grid_, *solver_, *medium_, cells);
+    writeFluidFields(ctx.comm, ctx.out.path(), *grid_, *solver_, *medium_, cells());
     long long brokenLocal = (long long)dem_->brokenBonds().size(), broken = 0;
     MPI_Allreduce(&brokenLocal, &broken, 1, MPI_LONG_LONG, MPI_SUM, ctx.comm);
     {
@@ -417,6 +462,9 @@ public:
         .set("youngs_modulus_Pa", E)
         .set("second_moment_m4", I)
         .set("bending_stiffness_N_m2", EI)
+        .set("fluid_force_x_N", fluidForce[0])
+        .set("fluid_force_y_N", fluidForce[1])
+        .set("fluid_force_z_N", fluidForce[2])
         .set("load_per_length_N_per_m", qMean)
         .set("drag_per_length_N_per_m", qDrag)
         .set("beam_theory_tip_displacement_m", theory)
@@ -439,10 +487,73 @@ public:
         .set("checkpoint_bytes", (double)ckBytes)
         .set("checkpoint_write_s", ckSeconds)
         .set("snapshot_capture_s", captureSeconds);
+    int steps = 0;
+    double seriesSeconds = 0;
+    for (const auto *x : {seriesParticles_.get(), seriesFields_.get(), seriesBonds_.get()})
+      if (x) steps = std::max(steps, x->steps()), seriesSeconds += x->writeSeconds();
+    s.set("series_steps", steps).set("series_write_s", seriesSeconds).set("run_wall_s", MPI_Wtime() - t0);
     return true;
   }
 
 private:
+  // What the series hold: -output_series.
+  struct SeriesKinds {
+    bool particles = false, fields = false, bonds = false;
+  };
+  void openSeries(RunContext &ctx, bool restarted) {
+    if (outInterval_ <= 0) return;
+    const double keep = restarted ? startTime_ : -1;
+    auto open = [&](bool on, const char *stem) {
+      return on ? std::make_unique<io::Series>(ctx.comm, ctx.out.path(), stem, keep) : nullptr;
+    };
+    seriesParticles_ = open(series_.particles, "particles_series");
+    seriesFields_ = open(series_.fields, "fields_series");
+    seriesBonds_ = open(series_.bonds, "bonds_series");
+  }
+  DemColumns demColumns() const {
+    return DemColumns(*dem_, *grid_, [this](int64_t gid) {
+      const auto &c = layout_.centres[gid / nsf_];
+      return dem::sphereCentre(fibreSpec_, c[0], c[1], 0.0, (int)(gid % nsf_));
+    });
+  }
+  // The particles' columns: the DEM's and the fluid forces of the last coupling update.
+  std::vector<io::Column> particleColumns(const DemColumns &dc) const {
+    std::vector<io::Column> c = dc.columns();
+    addFluidForceColumns(coupler_->forces(), coupler_->settings().forces, c);
+    return c;
+  }
+  fvm::CellFields &cells() {
+    if (!cells_) cells_ = std::make_unique<fvm::CellFields>(*grid_);
+    return *cells_;
+  }
+  // Collective: one step of each series at simulated time t (the state of step 5).
+  void writeSeriesStep(double t) {
+    if (seriesParticles_) {
+      const DemColumns dc = demColumns();
+      const long long n = dem_->particles().nlocal;
+      long long total = 0;
+      MPI_Allreduce(&n, &total, 1, MPI_LONG_LONG, MPI_SUM, grid_->decomposition().comm());
+      seriesParticles_->add(t, [&](io::RankZeroH5 &f, const std::string &h5, const std::string &g) {
+        return io::xdmfPointGrid(h5, g, total, io::writeColumns(f, g, n, particleColumns(dc)), t);
+      });
+    }
+    if (seriesFields_) {
+      const auto sets = fluidFieldSets(*grid_, *solver_, *medium_, cells());
+      const auto &gs = grid_->spec();
+      const double L[3] = {gs.length[0], gs.length[1], gs.length[2]};
+      const int N[3] = {gs.cells[0], gs.cells[1], gs.cells[2]};
+      seriesFields_->add(t, [&](io::RankZeroH5 &f, const std::string &h5, const std::string &g) {
+        return io::xdmfCellGrid(h5, g, L, N, io::writeFieldSets(f, g, sets), t);
+      });
+    }
+    if (seriesBonds_) {
+      const BondLines b = bondLines(grid_->decomposition().comm(), *dem_, *grid_);
+      seriesBonds_->add(t, [&](io::RankZeroH5 &f, const std::string &h5, const std::string &g) {
+        return writeBondLines(f, h5, g, b, t);
+      });
+    }
+  }
+
   // The chain's bending stiffness: a bond of radius R = lambda r resists bending by
   // k_bn pi R^4/4 per relative rotation over L_b (docs/dem.md).
   double bendingStiffness() const {
@@ -542,9 +653,12 @@ private:
   std::string restart_;
   bool dtGiven_ = false, intervalGiven_ = false;
   long startFluidSteps_ = 0, endStep_ = 0, originStep_ = 0;
-  double originTime_ = 0, lastFluidDt_ = 0; // the last fluid step's length (the next porosity update's dt)
+  double originTime_ = 0, lastFluidDt_ = 0; // the last fluid step's length (in the checkpoint record)
   std::vector<std::string> effects_;
   std::unique_ptr<io::Checkpoint> snapshot_;
+  SeriesKinds series_;
+  std::unique_ptr<io::Series> seriesParticles_, seriesFields_, seriesBonds_;
+  std::unique_ptr<fvm::CellFields> cells_;
   dem::FibreSpec fibreSpec_;
   double n_ = 0.65, thickness_ = 0.005, endTime_ = 0.02, outInterval_ = 0, damping_ = 0.7;
   BundleSetup bundle_;

@@ -10,6 +10,7 @@
 //   -balance particles        DMDA ownership ranges weighted by cells + spheres per rank (docs/scaling.md)
 #include "app/BundleOptions.h"
 #include "app/DemOptions.h"
+#include "app/ParticleOutput.h"
 #include "app/scenes/ZoneFlow.h"
 #include "couple/Coupler.h"
 #include "couple/SphereBox.h"
@@ -171,7 +172,10 @@ public:
         .set("viscous_force_N", F[2])
         .set("momentum_balance_error", (F[0] + F[1] + F[2]) / (dp * area) - 1);
     if (model_ != "particles") return;
-    writeParticles(ctx.comm, ctx.out.path(), "particles", view_.n, x_.data(), r_.data(), nullptr, nullptr);
+    std::vector<io::Column> columns = {{"position", 3, x_.data()}, {"radius", 1, r_.data()}, {"velocity", 3, nullptr},
+                                       {"id", 1, nullptr}};
+    addFluidForceColumns(f, coupler_->settings().forces, columns);
+    io::writeParticleFile(ctx.comm, ctx.out.path(), "particles", view_.n, columns);
     s.set("fibres", (int)layout_.centres.size())
         .set("spheres", (int)globalSpheres_)
         .set("achieved_porosity", layout_.porosity)

@@ -1,0 +1,31 @@
+#include "io/TextFile.h"
+#include "io/RankZeroH5.h"
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+namespace io {
+
+void writeTextFile(MPI_Comm comm, const std::string &path, const std::string &text) {
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  std::string why;
+  if (rank == 0) {
+    const std::string tmp = path + ".tmp";
+    errno = 0;
+    FILE *f = std::fopen(tmp.c_str(), "w");
+    bool ok = f && std::fputs(text.c_str(), f) >= 0 && std::fflush(f) == 0;
+    if (!ok) why = std::strerror(errno ? errno : EIO);
+    if (f && std::fclose(f) != 0 && ok) why = std::strerror(errno ? errno : EIO);
+    if (why.empty() && std::rename(tmp.c_str(), path.c_str()) != 0) why = std::strerror(errno ? errno : EIO);
+    if (!why.empty()) std::remove(tmp.c_str());
+  }
+  int len = (int)why.size();
+  MPI_Bcast(&len, 1, MPI_INT, 0, comm);
+  if (!len) return;
+  why.resize((size_t)len);
+  MPI_Bcast(&why[0], len, MPI_CHAR, 0, comm);
+  throw IoError("cannot write " + path + ": " + why);
+}
+
+} // namespace io
