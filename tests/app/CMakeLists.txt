@@ -37,3 +37,11 @@ fibreperm_add_mpi_test(NAME app_fields_file COMMAND test_fields_file RANKS 1 2 3
 add_test(NAME app_io_failure_np2 COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/io_failure.py)
 set_tests_properties(app_io_failure_np2 PROPERTIES TIMEOUT 600 LABELS "app;np2" PROCESSORS 2
   ENVIRONMENT "${FIBREPERM_TEST_ENV}")
+# Outputs a user opens (issue 22): series, per-particle forces, bonds, the Python module.
+add_test(NAME app_outputs COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/outputs.py)
+set_tests_properties(app_outputs PROPERTIES TIMEOUT 300 LABELS "app;np2" PROCESSORS 2
+  ENVIRONMENT "${FIBREPERM_TEST_ENV}")
+# ParaView opens the series (skipped where pvbatch is not installed).
+add_test(NAME app_paraview_series COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview_series.sh)
+set_tests_properties(app_paraview_series PROPERTIES TIMEOUT 300 LABELS "app;np2;paraview" PROCESSORS 2
+  SKIP_RETURN_CODE 77 ENVIRONMENT "${FIBREPERM_TEST_ENV}")

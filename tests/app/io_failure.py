@@ -6,8 +6,9 @@ with ENOSPC), and the run must
   - exit 4 with one error line naming the file and the system's error,
   - print no PETSc traceback and leave no summary.json;
 a failed checkpoint must leave the previous checkpoint.h5 as it was, and restartable.
-Where this machine lets root mount a small tmpfs, the same run in an 80 KB and a
-450 KB filesystem (the disk fills in the middle of a file) is checked too.
+Where this machine lets root mount a small tmpfs, the same run in an 80 KB, a 450 KB
+and a 150 KB filesystem (the disk fills in the middle of a file: the final outputs, the
+second checkpoint, the time series) is checked too.
 The case is tests/app/restart.py's, to 1 ms."""
 import hashlib, os, shutil, subprocess, sys, tempfile
 
@@ -47,7 +48,9 @@ good, _, good_out = fibreperm(2, *CASE, out=os.path.join(work, "good"))
 check(good is not None and os.path.exists(os.path.join(good_out, "checkpoint.h5")), "the case runs on 2 ranks")
 ck_md5 = md5(os.path.join(good_out, "checkpoint.h5"))
 
-for name in ("history.csv", "checkpoint.h5.partial", "particles.h5", "particles.xmf", "fields.h5", "summary.json.tmp"):
+# Index files (.xmf) and summary.json are written to NAME.tmp and renamed: the .tmp is the file written.
+for name in ("history.csv", "checkpoint.h5.partial", "particles.h5", "particles.xmf.tmp", "fields.h5", "bonds.h5",
+             "particles_series.h5", "fields_series.xmf.tmp", "summary.json.tmp"):
     out = os.path.join(work, "full_" + name)
     shutil.copytree(good_out, out)
     os.remove(os.path.join(out, "summary.json"))
@@ -57,7 +60,7 @@ for name in ("history.csv", "checkpoint.h5.partial", "particles.h5", "particles.
     s, p, _ = run_into(out)
     if not check(p is not None, f"{name} on a full disk: the run ends within {TIMEOUT} s on both ranks"):
         continue
-    failed_cleanly(p, out, name)
+    failed_cleanly(p, out, name.replace(".xmf.tmp", ".xmf"))
     if name == "checkpoint.h5.partial":
         ck = os.path.join(out, "checkpoint.h5")
         check(md5(ck) == ck_md5 and not os.path.lexists(ck + ".partial"),
@@ -69,8 +72,11 @@ for name in ("history.csv", "checkpoint.h5.partial", "particles.h5", "particles.
 # A real small filesystem, where root may mount one.
 mnt = os.path.join(work, "tmpfs")
 os.makedirs(mnt)
-# 80 KB: the outputs at the end (no checkpoint) fill it; 450 KB: the second checkpoint.
-for size, name, args in (("80k", "fields.xmf", CASE[:-2]), ("450k", "checkpoint.h5.partial", CASE)):
+# 80 KB: the outputs at the end (no checkpoint, no series) fill it; 450 KB: the second
+# checkpoint (no series); 150 KB: the series.
+NOSERIES = ["-output_series", "none"]
+for size, name, args in (("80k", "bonds.h5", CASE[:-2] + NOSERIES), ("450k", "checkpoint.h5.partial", CASE + NOSERIES),
+                         ("150k", "_series.h5", CASE[:-2])):
     if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=" + size, "tmpfs", mnt], capture_output=True).returncode:
         print(f"NOTE: cannot mount a tmpfs here; the {size} filesystem case is not run")
         break

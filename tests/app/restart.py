@@ -2,7 +2,9 @@
 """Checkpoint/restart of the bending scene through the executable:
   - a run stopped half way with a checkpoint (2 ranks) and resumed on 3 ranks with
     -balance particles ends where the uninterrupted 1-rank run ends (tip, drag, step
-    count, history: 1e-8);
+    count, history: 1e-8), and its particle, field and bond series hold the
+    uninterrupted run's steps once each, even where a run had gone on past the
+    checkpoint;
   - the run killed (SIGKILL) while checkpointing every step always leaves a
     checkpoint.h5 that restarts (the previous one stays valid while a new one is written);
   - a fluid step that fails keeps the last good state (last_good.h5), and resuming
@@ -14,7 +16,10 @@ The case is tests/app/bending.py's (input/bending.opts, stiffer bonds, faster in
 import json, os, shutil, signal, struct, subprocess, sys, tempfile, time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
-from apptest import EXE, Checks, fibreperm, input_file
+from apptest import EXE, SRC, Checks, fibreperm, input_file
+
+sys.path.insert(0, os.path.join(SRC, "jobs"))
+import fibrepost
 
 check = Checks()
 CASE = ["-options_file", input_file("bending.opts"), "-bond_normal_stiffness", "1.85e12",
@@ -61,6 +66,27 @@ def same_history(out, ref_out, what):
           f"{what}: history.csv has every row of the uninterrupted run (missing {len(missing)}, worst {worst:.1e})")
 
 
+def series_times(out, kind="particles"):
+    return [t for t, _ in fibrepost.series(os.path.join(out, f"{kind}_series.h5"))]
+
+
+def same_series(out, ref_out, what):
+    """Every series holds the uninterrupted run's steps, once each, with its particles."""
+    for kind in ("particles", "fields", "bonds"):
+        got, want = series_times(out, kind), series_times(ref_out, kind)
+        xmf = open(os.path.join(out, f"{kind}_series.xmf")).read().count("<Time ")
+        check(len(got) == len(want) == xmf and max(abs(a - b) for a, b in zip(got, want)) < 1e-12,
+              f"{what}: {kind}_series has the uninterrupted run's {len(want)} steps once each "
+              f"({len(got)} in the file, {xmf} in the index)")
+    worst = 0.0
+    for k in range(len(series_times(ref_out))):
+        a, b = fibrepost.particles(ref_out, step=k), fibrepost.particles(out, step=k)
+        for name in ("position", "force_drag", "force_bond"):
+            worst = max(worst, float(abs(a[name] - b[name]).max() / abs(a[name]).max()))
+    check(worst < 1e-8, f"{what}: the series' particles, drag and bond forces are the uninterrupted run's "
+          f"(worst {worst:.1e})")
+
+
 # --- uninterrupted reference on 1 rank; half run on 2 ranks with checkpoints; resume on 3 ranks.
 ref, ref_out, _ = run(1, "full", "-end_time", T_END)
 check(ref is not None, "uninterrupted run on 1 rank")
@@ -71,6 +97,11 @@ check(half is not None and half["checkpoints_written"] >= 2 and os.path.exists(c
       f"half run on 2 ranks wrote checkpoints ({half and half['checkpoints_written']}, {half and half['checkpoint_bytes']:.0f} "
       "bytes), no .partial left")
 shutil.copytree(half_out, os.path.join(work, "resumed"))
+# A run that went on past the checkpoint (as a crashed one would) leaves series steps
+# after it: the resumed run must replace them, not keep them twice.
+ahead, _, _ = run(2, "resumed", "-end_time", "0.0015", "-restart", ck)
+check(ahead is not None and len(series_times(os.path.join(work, "resumed"))) == 4,
+      "a run past the checkpoint left series steps after it (to 0.0015 s)")
 # The resumed run also balances its decomposition (-balance particles): another
 # decomposition than the writer's, and the balanced answer must equal the default one.
 s, resumed_out, p = run(3, "resumed", "-end_time", T_END, "-restart", ck, "-balance", "particles")
@@ -82,6 +113,7 @@ if s and ref:
           f"(imbalance {s['particle_imbalance']:.3f})")
     same_end(s, ref, "restart 2 -> 3 balanced ranks")
     same_history(resumed_out, ref_out, "restart 2 -> 3 balanced ranks")
+    same_series(resumed_out, ref_out, "restart 2 -> 3 balanced ranks")
 
 # --- killed (SIGKILL) while checkpointing every fluid step (1000 DEM steps):
 # checkpoint.h5 always restarts. Whether a kill lands inside a write is timing:
