@@ -3,6 +3,8 @@ reference (additive knob-converged value, Richardson where the order is known),
 the tables, the CSV and the Pareto plot. No matplotlib needed except for the plot."""
 import csv, json, math, os, re, resource, shutil, subprocess, tempfile
 
+import fibrepost
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LOCK = "/tmp/fibreperm-timing.lock"
 GRID = ["-da_grid_x", "-da_grid_y", "-da_grid_z"]
@@ -16,9 +18,9 @@ def bending_quantity(summary, outdir, case):
     """Largest tip displacement at t* = the case's end time, linear between fluid
     steps in history.csv (the runs end on a whole fluid step at or after t*)."""
     t_star = float(case["case"]["-end_time"])
-    rows = list(csv.DictReader(open(os.path.join(outdir, "history.csv"))))
-    ts = [0.0] + [float(r["time_s"]) for r in rows]
-    qs = [0.0] + [float(r["tip_displacement_m"]) for r in rows]
+    h = fibrepost.history(outdir)
+    ts = [0.0] + list(h["time_s"])
+    qs = [0.0] + list(h["tip_displacement_m"])
     for i in range(1, len(ts)):
         if ts[i] >= t_star - 1e-12:
             w = (t_star - ts[i - 1]) / (ts[i] - ts[i - 1])
@@ -216,7 +218,7 @@ def run(exe, ranks, case, opts, repeat=1, keep_grid=True, extra=()):
                  if os.path.exists(loadf) else "")
         sp = os.path.join(out, "summary.json")
         if p.returncode == 0 and os.path.exists(sp):
-            s = json.load(open(sp))
+            s = fibrepost.summary(sp)
             r.update(ok=True, Q=case["quantity"](s, out, case), wall_s=s["wall_time_s"],
                      stages=parse_stages(log) if os.path.exists(log) else {},
                      summary={k: v for k, v in s.items() if isinstance(v, (int, float, str, bool))},

@@ -14,6 +14,8 @@ Each writes OUT.csv (one row per run, the summary keys a reader needs) and OUT.p
 -options_file input/permeability.opts ...`, so the same script runs in a job array."""
 import argparse, csv, json, math, os, subprocess, sys, tempfile
 
+import fibrepost
+
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser()
 ap.add_argument("what", choices=["porosity", "reynolds"])
@@ -39,7 +41,7 @@ def scene(*opts):
     if p.returncode != 0:
         print(" ".join(opts), "failed:", (p.stderr.strip().splitlines() or ["?"])[-1])
         return None
-    s = json.load(open(os.path.join(d, "summary.json")))
+    s = fibrepost.summary(d)
     print(f"{' '.join(opts):70s} K/d^2 {s['dimensionless_permeability']:.4e}  closed form "
           f"{s['closure_dimensionless_permeability']:.4e}  Re {s['reynolds_number']:.3g}  ({s['wall_time_s']:.2f} s)")
     sys.stdout.flush()
