@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(fibreperm LANGUAGES C CXX)
+project(fibreperm VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,8 +18,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # One interface target that every fibreperm library links: PETSc + MPI + Eigen.
 add_library(fibreperm_deps INTERFACE)
 target_link_libraries(fibreperm_deps INTERFACE PkgConfig::PETSC PkgConfig::HDF5MPI MPI::MPI_CXX Eigen3::Eigen)
-target_include_directories(fibreperm_deps INTERFACE ${CMAKE_SOURCE_DIR}/src)
-target_compile_options(fibreperm_deps INTERFACE -Wall -Wextra -Wno-unused-parameter)
+# Build tree: src/; installed: include/fibreperm (cmake/FibrepermInstall.cmake). The
+# warnings are the project's own, not passed on to a project using the installed package.
+target_include_directories(fibreperm_deps INTERFACE $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>)
+target_compile_options(fibreperm_deps INTERFACE $<BUILD_INTERFACE:-Wall -Wextra -Wno-unused-parameter>)
 
 include(cmake/FibrepermTesting.cmake)
 
@@ -36,3 +38,7 @@ add_subdirectory(src/app)
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(benchmarks)
+
+# cmake --install: the executable, inputs, docs, the libraries and headers, and the
+# CMake package fibreperm (find_package(fibreperm), targets fibreperm::mesh ... ::io).
+include(cmake/FibrepermInstall.cmake)

@@ -10,3 +10,5 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability/CMakeLists.txt)
   add_subdirectory(stability)
 endif()
+# The installed package, used from a project outside the tree (issue 22).
+add_subdirectory(install)
