@@ -3,7 +3,7 @@
 
   jobs/scaling_study.py [--exe build/fibreperm] [--timing-ranks 1,2] [--check-ranks 4,8]
                         [--scenes permeability,bending] [--out docs/scaling] [--mpirun "mpirun --oversubscribe"]
-                        [--no-balance]
+                        [--balance-ranks 3,4] [--max-ranks N] [--no-balance]
 
 What it runs (every run with -log_view :FILE, parsed for stage times and messages):
   strong   fixed problem, ranks in an x-slab split (-da_processors_x P, y and z 1)
@@ -11,7 +11,7 @@ What it runs (every run with -log_view :FILE, parsed for stage times and message
            bending:      input/bending.opts to -end_time 0.0025 s (one fluid step, ~92 600 DEM steps)
   weak     the box grows along y with the ranks (Ly and -da_grid_y x P, -da_processors_y P): the same
            cells and fibres per rank (the bundle fills y)
-  balance  3 and 4 ranks, PETSc's default decomposition against the weighted one (rank grid and
+  balance  3 and 4 ranks (--balance-ranks), PETSc's default decomposition against the weighted one (rank grid and
            ranges): the permeability scene with -balance particles; the bending scene with the ranges
            that -balance particles computes for the same bundle (asked of the permeability scene on the
            bending geometry, passed as -da_ownership_x/y/z); its spheres per rank come from that run too
@@ -19,13 +19,21 @@ Rows at --timing-ranks are timings (each run under `flock /tmp/fibreperm-timing.
 average recorded beside it); rows at --check-ranks run oversubscribed and are correctness checks
 (the answer must equal the 1-rank answer), their times are not timings.
 
+--max-ranks N: the most ranks the launcher can start (default: $SLURM_NTASKS inside a Slurm allocation,
+otherwise no limit; 0 = no limit). Timing, check or --balance-ranks counts above it are refused before
+anything runs; the default balance ranks 3,4 are capped to it (a 2-task allocation runs the balance study
+at 2 ranks), and below 2 the balance study is skipped with a message. Outside Slurm nothing changes.
+Each run writes into a temporary directory that is removed when the script ends (also on failure, ^C or
+SIGTERM, e.g. scancel); so is a --lock file that the script created, except the default
+/tmp/fibreperm-timing.lock, which is shared with other studies on the machine (jobs/accuracy_lib.py).
+
 Writes OUT.csv (one row per run), OUT_balance.csv, OUT_tables.md (the tables of docs/scaling.md)
 and OUT.png (needs python3-matplotlib; the CSVs are written without it).
 Messages and bytes come from PETSc's -log_view: "MPI Msg Count" / "MPI Msg Len" (max per rank and
 total) and the per-stage message counts (summed over ranks); PETSc counts the point-to-point calls
 of PETSc and of fibreperm's own code (the DEM halo and migration use MPI_Isend, which petsclog.h
 counts). Per step: per Picard iteration (permeability), per fluid step and per DEM step (bending)."""
-import argparse, csv, json, math, os, re, shlex, subprocess, sys, tempfile, time
+import argparse, atexit, csv, json, math, os, re, shlex, shutil, signal, subprocess, sys, tempfile, time
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser()
@@ -35,7 +43,12 @@ ap.add_argument("--check-ranks", default="4,8")
 ap.add_argument("--scenes", default="permeability,bending")
 ap.add_argument("--out", default=os.path.join(root, "docs", "scaling"))
 ap.add_argument("--mpirun", default="mpirun --oversubscribe")
-ap.add_argument("--lock", default="/tmp/fibreperm-timing.lock")
+SHARED_LOCK = "/tmp/fibreperm-timing.lock"
+ap.add_argument("--lock", default=SHARED_LOCK)
+ap.add_argument("--balance-ranks", default=None,
+                help="rank counts of the balance study (default 3,4, capped to --max-ranks)")
+ap.add_argument("--max-ranks", type=int, default=None,
+                help="most ranks the launcher can start (default $SLURM_NTASKS if set, else no limit; 0 = no limit)")
 ap.add_argument("--bending-weight", type=float, default=65.0,
                 help="-balance_particle_weight for the bending balance runs (cells per sphere)")
 ap.add_argument("--no-balance", action="store_true")
@@ -46,6 +59,46 @@ env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIR
 timing = [int(x) for x in a.timing_ranks.split(",") if x]
 checks = [int(x) for x in a.check_ranks.split(",") if x]
 scenes = a.scenes.split(",")
+# The most ranks the launcher can start: --max-ranks, else $SLURM_NTASKS inside an allocation.
+if a.max_ranks is not None:
+    limit, where = (a.max_ranks if a.max_ranks > 0 else None), "--max-ranks"
+else:
+    limit, where = (int(os.environ["SLURM_NTASKS"]) if os.environ.get("SLURM_NTASKS") else None), "SLURM_NTASKS"
+if a.no_balance or a.plot_only:
+    balance = []
+elif a.balance_ranks is not None:
+    balance = [int(x) for x in a.balance_ranks.split(",") if x]
+    if [P for P in balance if P < 2]:
+        sys.exit(f"scaling_study.py: --balance-ranks {a.balance_ranks}: the balance study needs at least 2 ranks")
+elif limit is not None and limit < 2:
+    balance = []
+    print(f"balance study skipped: it needs at least 2 ranks, {where} = {limit}", flush=True)
+else:
+    balance = [3, 4] if limit is None else sorted({min(P, limit) for P in (3, 4)})
+    if balance != [3, 4]:
+        print(f"balance study at {','.join(map(str, balance))} ranks instead of 3,4: {where} = {limit}", flush=True)
+if limit is not None and not a.plot_only:
+    over = sorted({P for P in ([] if a.balance_only else timing + checks) + balance if P > limit})
+    if over:
+        sys.exit(f"scaling_study.py: {','.join(map(str, over))} ranks asked (--timing-ranks {a.timing_ranks!r}, "
+                 f"--check-ranks {a.check_ranks!r}, --balance-ranks {a.balance_ranks!r}), "
+                 f"but the launcher can start {limit} ({where})")
+
+# Clean-up, also when a run fails, on ^C and on SIGTERM (scancel, the time limit): the runs'
+# temporary directories, and a lock file this script created unless it is the shared default.
+work = tempfile.mkdtemp(prefix="fibreperm-scaling-")
+lock_is_ours = not os.path.exists(a.lock) and os.path.abspath(a.lock) != SHARED_LOCK
+
+def cleanup():
+    shutil.rmtree(work, ignore_errors=True)
+    if lock_is_ours:
+        try:
+            os.remove(a.lock)
+        except FileNotFoundError:
+            pass
+atexit.register(cleanup)
+for sig in (signal.SIGTERM, signal.SIGHUP):
+    signal.signal(sig, lambda n, f: sys.exit(128 + n))
 
 def loadavg():
     return open("/proc/loadavg").read().split()[0]
@@ -72,8 +125,22 @@ def parse_log(path):
                                                "reductions": float(m.group(6))}
     return r
 
+def stop(p):
+    """SIGTERM to a launch's process group, SIGKILL to what is left of it after 10 s."""
+    try:
+        os.killpg(p.pid, signal.SIGTERM)
+        t = time.time() + 10
+        while time.time() < t:
+            p.poll()  # reaps the leader; the group lives on while any member does
+            os.killpg(p.pid, 0)
+            time.sleep(0.1)
+        os.killpg(p.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    p.wait()
+
 def run(scene, ranks, extra, timed):
-    out = tempfile.mkdtemp(prefix=f"scal_{scene}_")
+    out = tempfile.mkdtemp(prefix=f"{scene}_{ranks}_", dir=work)
     log = os.path.join(out, "log_view.txt")
     cmd = shlex.split(a.mpirun) + ["-n", str(ranks), a.exe, "-options_file",
                                    os.path.join(root, "input", scene + ".opts"), "-output_dir", out,
@@ -82,12 +149,23 @@ def run(scene, ranks, extra, timed):
         cmd = ["flock", a.lock] + cmd
     la = loadavg()
     t0 = time.time()
-    p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    # Own process group: on SIGTERM/^C/a failure here the whole launch (flock, mpirun or srun, the
+    # ranks) is stopped, not only its first process (killing flock alone leaves mpirun running).
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                         start_new_session=True)
+    try:
+        stdout, stderr = p.communicate()
+    except BaseException:
+        stop(p)
+        raise
     el = time.time() - t0
     if p.returncode != 0:
-        sys.exit(f"run failed ({p.returncode}): {' '.join(cmd)}\n{p.stderr[-2000:]}")
-    s = json.load(open(os.path.join(out, "summary.json")))
-    s["_log"] = parse_log(log)
+        sys.exit(f"run failed ({p.returncode}): {' '.join(cmd)}\n{stdout[-1000:]}{stderr[-2000:]}")
+    try:
+        s = json.load(open(os.path.join(out, "summary.json")))
+        s["_log"] = parse_log(log)
+    finally:
+        shutil.rmtree(out, ignore_errors=True)
     s["_loadavg"] = la
     s["_elapsed"] = el
     s["_cmd"] = " ".join(shlex.quote(c) for c in cmd)
@@ -189,6 +267,8 @@ for scene in ([] if a.balance_only or a.plot_only else scenes):
                   f"bytes/rank/{name} {row['bytes_per_rank_step_mean']:10.0f}  diff {row['answer_rel_diff_vs_1']:.1e}",
                   flush=True)
 
+if os.path.dirname(a.out):
+    os.makedirs(os.path.dirname(a.out), exist_ok=True)
 keys = list(rows[0].keys()) if rows else []
 for r in rows:
     for k in r:
@@ -207,8 +287,8 @@ def decomp(s):
 brows = []
 if a.plot_only and os.path.exists(a.out + "_balance.csv"):
     brows = [{k: num(v) for k, v in r.items()} for r in csv.DictReader(open(a.out + "_balance.csv"))]
-if not a.no_balance and not a.plot_only:
-    for P in (3, 4):
+if balance:
+    for P in balance:
         if "permeability" in scenes:
             for b, wgt in (("none", None), ("particles", None), ("particles", 1.0)):
                 extra = ["-balance", b] + (["-balance_particle_weight", str(wgt)] if wgt else [])

@@ -12,3 +12,5 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stability/CMakeLists.txt)
 endif()
 # The installed package, used from a project outside the tree (issue 22).
 add_subdirectory(install)
+# The Slurm job scripts under a one-node Slurm cluster (issue 22).
+add_subdirectory(jobs)
