@@ -8,7 +8,10 @@ cd "$(dirname "$0")/.."
 what=${1:-run}
 
 packages=(build-essential cmake pkg-config git petsc-dev libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
-          libeigen3-dev libmetis-dev python3)
+          libeigen3-dev libmetis-dev python3 python3-numpy python3-h5py python3-matplotlib)
+# The test suite only: a one-node Slurm cluster for the job scripts (tests/jobs/slurm_cluster.sh).
+# The packages' services are not used (nor started by this script): the test starts its own daemons.
+if [ "$what" = test ]; then packages+=(slurmctld slurmd slurm-client munge); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
