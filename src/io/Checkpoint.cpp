@@ -15,7 +15,8 @@
 namespace io {
 namespace {
 
-const char *kFormat = "fibreperm-checkpoint-2";
+// 3: the medium is the one after the step's closing void fraction (docs/checkpoint.md).
+const char *kFormat = "fibreperm-checkpoint-3";
 
 // PETSc errors become return codes (no trace on stderr) and HDF5 keeps its
 // error stack to itself while a checkpoint is read or written; restored on exit.
@@ -136,7 +137,7 @@ long long Checkpoint::write(MPI_Comm comm, const std::string &path) const {
                   hex(globalSum(comm, localSum(buf.data(), words, std::max<size_t>(recWords, 1)))));
       std::vector<double> w(words); // 8-byte aligned for HDF5
       if (words) std::memcpy(w.data(), buf.data(), 8 * words);
-      f.rows(std::string("/dem/") + kDemSets[k], w.data(), (long long)words, 1); // none when all are empty
+      f.rows(std::string("/dem/") + kDemSets[k], w.data(), (long long)words, 1); // read only when records_ > 0
     }
     for (auto kv : {std::make_pair("dem_step", (double)d.step), std::make_pair("dem_time", d.time),
                     std::make_pair("dem_dt", d.dt), std::make_pair("dem_max_bond_length", d.maxBondLength),
@@ -215,8 +216,11 @@ Restored readCheckpoint(MPI_Comm comm, const std::string &path, const RunRecord 
     return true;
   };
   std::string format;
-  if (!readString("format", format) || format != kFormat)
+  if (!readString("format", format))
     fail("not a fibreperm checkpoint (no '" + std::string(kFormat) + "' format attribute)");
+  if (format != kFormat)
+    fail("written by another fibreperm version (format '" + format + "'; this one reads '" + kFormat +
+         "'): run again from the start");
   {
     PetscBool has = PETSC_FALSE;
     PetscViewerHDF5HasAttribute(v, "/", "complete", &has);

@@ -26,6 +26,7 @@
 #include "io/Series.h"
 #include "io/TextFile.h"
 #include <sstream>
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -164,7 +165,6 @@ public:
       }
       startFluidSteps_ = (long)rs.run.clock.at("fluid_step");
       startTime_ = rs.run.clock.at("time");
-      lastFluidDt_ = rs.run.clock.at("last_fluid_dt");
       if (!intervalGiven_) interval_ = (int)rs.run.clock.at("couple_interval");
       // The clock of the events: DEM steps from the checkpoint, at the checkpoint's
       // step whatever the step length (a restart may change it).
@@ -290,9 +290,10 @@ public:
     coupler_->sampleForces(couple::viewOf(dem_->particles(), &axes_), *solver_, *medium_);
     PetscLogStagePop();
     openSeries(ctx, restarted);
-    // A restart continues the series after the checkpoint's time, whose step (written
-    // before the checkpoint) is in the series already.
-    if (!restarted) writeSeriesStep(timeAt(dem_->stepCount()));
+    // A restart continues a series after the checkpoint's time, whose step (written
+    // before the checkpoint) it holds already; a series without it (a new output
+    // directory, another -output_interval) starts with the restart's state.
+    writeSeriesStep(timeAt(dem_->stepCount()), true);
     while (dem_->stepCount() < endStep_) {
       const long now = dem_->stepCount(), next = nextBoundary(now);
       const int k = (int)(next - now);
@@ -354,7 +355,6 @@ public:
       if (outInterval_ <= 0 || isEvent(at, outInterval_) || at == endStep_) hist.row({time, tipMax, tipMean});
       if (output) writeSeriesStep(time);
       const double c0 = MPI_Wtime();
-      lastFluidDt_ = dtFluid;
       snapshot_->capture(record(fluidSteps, at, time), solver_->state(), medium_->global(), *dem_);
       captureSeconds += MPI_Wtime() - c0;
       if (ckInterval_ > 0 && (isEvent(at, ckInterval_) || at == endStep_)) {
@@ -377,7 +377,7 @@ public:
       const DemColumns dc = demColumns();
       io::writeParticleFile(ctx.comm, ctx.out.path(), "particles", dem_->particles().nlocal, particleColumns(dc));
       io::RankZeroH5 f(ctx.comm, ctx.out.file("bonds.h5"));
-      const std::string grid = writeBondLines(f, "bonds.h5", "", bondLines(ctx.comm, *dem_, *grid_));
+      const std::string grid = writeBondLines(f, "bonds.h5", "", bondLines(*dem_, *grid_));
       f.close();
       io::writeTextFile(ctx.comm, ctx.out.file("bonds.xmf"), io::xdmfFile(grid));
     }
@@ -488,10 +488,13 @@ public:
         .set("checkpoint_write_s", ckSeconds)
         .set("snapshot_capture_s", captureSeconds);
     int steps = 0;
-    double seriesSeconds = 0;
+    double seriesSeconds = 0, seriesBytes = 0;
     for (const auto *x : {seriesParticles_.get(), seriesFields_.get(), seriesBonds_.get()})
-      if (x) steps = std::max(steps, x->steps()), seriesSeconds += x->writeSeconds();
-    s.set("series_steps", steps).set("series_write_s", seriesSeconds).set("run_wall_s", MPI_Wtime() - t0);
+      if (x) steps = std::max(steps, x->steps()), seriesSeconds += x->writeSeconds(), seriesBytes += (double)x->bytes();
+    s.set("series_steps", steps)
+        .set("series_write_s", seriesSeconds)
+        .set("series_bytes", seriesBytes)
+        .set("run_wall_s", MPI_Wtime() - t0);
     return true;
   }
 
@@ -500,11 +503,19 @@ private:
   struct SeriesKinds {
     bool particles = false, fields = false, bonds = false;
   };
+  // Collective. A restart also trims a series it will not write (its steps after the
+  // checkpoint's time belong to the run that went on past it).
   void openSeries(RunContext &ctx, bool restarted) {
-    if (outInterval_ <= 0) return;
     const double keep = restarted ? startTime_ : -1;
-    auto open = [&](bool on, const char *stem) {
-      return on ? std::make_unique<io::Series>(ctx.comm, ctx.out.path(), stem, keep) : nullptr;
+    auto open = [&](bool on, const char *stem) -> std::unique_ptr<io::Series> {
+      on = on && outInterval_ > 0;
+      int exists = 0, rank = 0;
+      MPI_Comm_rank(ctx.comm, &rank);
+      if (rank == 0) exists = access(ctx.out.file(std::string(stem) + ".h5").c_str(), F_OK) == 0;
+      MPI_Bcast(&exists, 1, MPI_INT, 0, ctx.comm);
+      if (!on && !(restarted && exists)) return nullptr;
+      auto series = std::make_unique<io::Series>(ctx.comm, ctx.out.path(), stem, keep);
+      return on ? std::move(series) : nullptr;
     };
     seriesParticles_ = open(series_.particles, "particles_series");
     seriesFields_ = open(series_.fields, "fields_series");
@@ -526,9 +537,13 @@ private:
     if (!cells_) cells_ = std::make_unique<fvm::CellFields>(*grid_);
     return *cells_;
   }
-  // Collective: one step of each series at simulated time t (the state of step 5).
-  void writeSeriesStep(double t) {
-    if (seriesParticles_) {
+  // Collective: one step of each series at simulated time t (the state of step 5); with
+  // onlyMissing, only of those that have no step at t yet.
+  void writeSeriesStep(double t, bool onlyMissing = false) {
+    auto due = [&](const std::unique_ptr<io::Series> &x) {
+      return x && (!onlyMissing || x->lastTime() < t - 1e-9 * std::max(t, outInterval_));
+    };
+    if (due(seriesParticles_)) {
       const DemColumns dc = demColumns();
       const long long n = dem_->particles().nlocal;
       long long total = 0;
@@ -537,7 +552,7 @@ private:
         return io::xdmfPointGrid(h5, g, total, io::writeColumns(f, g, n, particleColumns(dc)), t);
       });
     }
-    if (seriesFields_) {
+    if (due(seriesFields_)) {
       const auto sets = fluidFieldSets(*grid_, *solver_, *medium_, cells());
       const auto &gs = grid_->spec();
       const double L[3] = {gs.length[0], gs.length[1], gs.length[2]};
@@ -546,8 +561,8 @@ private:
         return io::xdmfCellGrid(h5, g, L, N, io::writeFieldSets(f, g, sets), t);
       });
     }
-    if (seriesBonds_) {
-      const BondLines b = bondLines(grid_->decomposition().comm(), *dem_, *grid_);
+    if (due(seriesBonds_)) {
+      const BondLines b = bondLines(*dem_, *grid_);
       seriesBonds_->add(t, [&](io::RankZeroH5 &f, const std::string &h5, const std::string &g) {
         return writeBondLines(f, h5, g, b, t);
       });
@@ -641,8 +656,7 @@ private:
     r.clock = {{"fluid_step", (double)fluidSteps},
                {"dem_step", (double)demStep},
                {"time", time},
-               {"couple_interval", (double)interval_},
-               {"last_fluid_dt", lastFluidDt_}};
+               {"couple_interval", (double)interval_}};
     return r;
   }
 
@@ -653,7 +667,7 @@ private:
   std::string restart_;
   bool dtGiven_ = false, intervalGiven_ = false;
   long startFluidSteps_ = 0, endStep_ = 0, originStep_ = 0;
-  double originTime_ = 0, lastFluidDt_ = 0; // the last fluid step's length (in the checkpoint record)
+  double originTime_ = 0;
   std::vector<std::string> effects_;
   std::unique_ptr<io::Checkpoint> snapshot_;
   SeriesKinds series_;
