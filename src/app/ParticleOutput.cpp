@@ -1,6 +1,8 @@
 #include "app/ParticleOutput.h"
 #include "dem/Bond.h"
 #include <cmath>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace app {
 namespace {
@@ -36,6 +38,11 @@ DemColumns::DemColumns(const dem::DemSystem &dem, const mesh::Grid &grid,
     const dem::V3 d = nearest(P.x[i] - initial(P.gid[i]), grid);
     displacement_.insert(displacement_.end(), {d.x, d.y, d.z});
   }
+  // The force parts are columns only where every rank recorded them in its last step
+  // (a restart's first state has none): every rank writes the same datasets.
+  int mine = dem.forcePartsRecorded() ? 1 : 0, all = 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, dem.decomposition().comm());
+  recorded_ = all != 0;
 }
 
 std::vector<io::Column> DemColumns::columns() const {
@@ -47,30 +54,71 @@ std::vector<io::Column> DemColumns::columns() const {
                                {"fibre_id", 1, fibre_.data()},
                                {"displacement", 3, displacement_.data()}};
   const auto &cfg = dem_.config();
-  const size_t n = (size_t)P.nlocal;
-  if (cfg.bonds && dem_.bondForces().size() == n) c.push_back({"force_bond", 3, first(dem_.bondForces())});
-  if (cfg.contacts && dem_.contactForces().size() == n)
-    c.push_back({"force_contact", 3, first(dem_.contactForces())});
+  if (recorded_ && cfg.bonds) c.push_back({"force_bond", 3, first(dem_.bondForces())});
+  if (recorded_ && cfg.contacts) c.push_back({"force_contact", 3, first(dem_.contactForces())});
   return c;
 }
 
-BondLines bondLines(MPI_Comm, const dem::DemSystem &dem, const mesh::Grid &grid) {
+namespace {
+
+// Every rank's items, concatenated in rank order, on every rank.
+template <class T> std::vector<T> allGather(MPI_Comm comm, const std::vector<T> &mine) {
+  int size;
+  MPI_Comm_size(comm, &size);
+  int n = (int)(mine.size() * sizeof(T));
+  std::vector<int> counts(size), offsets(size, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+  std::vector<T> all((size_t)(offsets[size - 1] + counts[size - 1]) / sizeof(T));
+  MPI_Allgatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE, comm);
+  return all;
+}
+
+struct EndPoint {
+  int64_t gid;
+  dem::V3 x;
+};
+
+} // namespace
+
+BondLines bondLines(const dem::DemSystem &dem, const mesh::Grid &grid) {
   const dem::Particles &P = dem.particles();
   const dem::BondParams &bp = dem.config().bond;
   BondLines b;
-  for (const dem::Bond &bond : dem.bonds()) {
-    if (bond.ia < 0 || bond.ia >= P.nlocal || bond.ib < 0) continue; // another rank writes it
-    const dem::V3 a = P.x[bond.ia], e = a + nearest(P.x[bond.ib] - a, grid);
+  auto add = [&](const dem::V3 &a, const dem::V3 &other, bool broken, double sigma, double tau) {
+    const dem::V3 e = a + nearest(other - a, grid);
     b.position.insert(b.position.end(), {a.x, a.y, a.z, e.x, e.y, e.z});
-    double sigma = 0, tau = 0;
-    if (!bond.broken) dem::bondStresses(bond, sigma, tau);
-    b.broken.push_back(bond.broken ? 1.0 : 0.0);
+    b.broken.push_back(broken ? 1.0 : 0.0);
     b.normal.push_back(sigma);
     b.shear.push_back(tau);
     b.normalRatio.push_back(sigma / bp.tensileStrength);
     b.shearRatio.push_back(tau / bp.shearStrength);
     ++b.lines;
+  };
+  for (const dem::Bond &bond : dem.bonds()) {
+    // Intact bonds from the owner of their lower-gid end; broken ones below.
+    if (bond.broken || bond.ia < 0 || bond.ia >= P.nlocal || bond.ib < 0) continue;
+    double sigma = 0, tau = 0;
+    dem::bondStresses(bond, sigma, tau);
+    add(P.x[bond.ia], P.x[bond.ib], false, sigma, tau);
   }
+  // Broken bonds leave the bond lists at the next rebuild, their events stay: every
+  // rank learns the events and the positions of their ends, and rank 0 draws them.
+  MPI_Comm comm = dem.decomposition().comm();
+  std::vector<int64_t> mine;
+  for (const auto &e : dem.brokenBonds()) mine.insert(mine.end(), {e.ga, e.gb});
+  const std::vector<int64_t> pairs = allGather(comm, mine);
+  if (pairs.empty()) return b;
+  std::unordered_set<int64_t> ends(pairs.begin(), pairs.end());
+  std::vector<EndPoint> owned;
+  for (int i = 0; i < P.nlocal; ++i)
+    if (ends.count(P.gid[i])) owned.push_back({P.gid[i], P.x[i]});
+  std::unordered_map<int64_t, dem::V3> at;
+  for (const EndPoint &e : allGather(comm, owned)) at[e.gid] = e.x;
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  for (size_t k = 0; rank == 0 && k + 1 < pairs.size(); k += 2)
+    if (at.count(pairs[k]) && at.count(pairs[k + 1])) add(at[pairs[k]], at[pairs[k + 1]], true, 0, 0);
   return b;
 }
 

@@ -86,6 +86,7 @@ void DemSystem::addBond(int64_t ga, V3 xa, double ra, int64_t gb, V3 xb, double 
 void DemSystem::setup(double requestedDt) {
   prepare();
   computeForces(0.0);
+  if (recordParts_) partsStep_ = step_;
   dtCrit_ = computeCriticalTimeStep();
   dt_ = chooseTimeStep(requestedDt, dtCrit_, cfg_.dtSafety).dt;
 }
@@ -404,6 +405,7 @@ void DemSystem::step() {
   }
   ++step_;
   time_ += dt_;
+  if (recordParts_) partsStep_ = step_;
 }
 
 void DemSystem::computeForces(double dt) {

@@ -123,9 +123,10 @@ public:
   void fibreAxes(std::vector<V3> &out) const;
 
   // While on, each force evaluation keeps, per owned particle, the sum of its bond
-  // forces and of its contact forces (particles and walls), in local order: valid
-  // until the next step rebuilds the lists (for output).
+  // forces and of its contact forces (particles and walls), in local order (for
+  // output): they are the current state's when forcePartsRecorded().
   void recordForceParts(bool on) { recordParts_ = on; }
+  bool forcePartsRecorded() const { return partsStep_ == step_ && bondForce_.size() == (size_t)P_.nlocal; }
   const std::vector<V3> &bondForces() const { return bondForce_; }
   const std::vector<V3> &contactForces() const { return contactForce_; }
 
@@ -166,6 +167,7 @@ private:
   void rebuild();
   void computeForces(double dt);
   bool recordParts_ = false;
+  long partsStep_ = -1; // the step whose force parts bondForce_ and contactForce_ hold
   std::vector<V3> bondForce_, contactForce_;
   void integrateFirst();
   void integrateSecond();

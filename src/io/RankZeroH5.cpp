@@ -229,7 +229,6 @@ void RankZeroH5::rowsOf(const std::string &name, const void *data, long long row
   long long total = 0;
   for (long long n : counts) total += n;
   MPI_Bcast(&total, 1, MPI_LONG_LONG, 0, comm_);
-  if (total == 0) return; // HDF5 cannot hold an empty dataset
   const char *mine = static_cast<const char *>(data);
   bool ok = true;
   if (rank_ != 0) {
@@ -263,7 +262,7 @@ void RankZeroH5::rowsOf(const std::string &name, const void *data, long long row
       }
       row0 += counts[r];
     }
-    ok = closeDataset(set, space) && ok;
+    ok = closeDataset(set, space) && ok; // with no rows anywhere: an empty dataset
   }
   agree(ok, "dataset " + name);
 }

@@ -45,7 +45,7 @@ public:
   // Collective. The DMDA global vector v as dataset `name` (a path such as /fluid/state).
   void dmda(const std::string &name, DM dm, Vec v);
   // Collective. Each rank's `rows` rows of `columns` doubles, concatenated in rank
-  // order; `columns` == 1 gives a one-dimensional dataset. No dataset when all are empty.
+  // order; `columns` == 1 gives a one-dimensional dataset (of no rows when all are empty).
   void rows(const std::string &name, const double *data, long long rows, int columns);
   // Collective. The same with 64-bit integers (connectivity, ids).
   void rows(const std::string &name, const long long *data, long long rows, int columns);

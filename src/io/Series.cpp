@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <sys/stat.h>
 
 namespace io {
 namespace {
@@ -49,9 +50,10 @@ Series::Series(MPI_Comm comm, const std::string &dir, const std::string &stem, d
   RankZeroH5 f(comm, h5_, keepUntil >= 0 ? RankZeroH5::Mode::Append : RankZeroH5::Mode::Create);
   // Rank 0 reads the steps the file holds; the ones after keepUntil go.
   std::vector<std::string> drop;
+  int listed = 1;
   if (rank == 0 && keepUntil >= 0) {
     std::map<int, std::string> names;
-    H5Literate((hid_t)f.handle(), H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, collect, &names);
+    listed = H5Literate((hid_t)f.handle(), H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, collect, &names) >= 0;
     for (const auto &kv : names) {
       Step s;
       // A step the crashed run did not finish (no attributes yet) goes as well.
@@ -63,6 +65,9 @@ Series::Series(MPI_Comm comm, const std::string &dir, const std::string &stem, d
         drop.push_back(kv.second);
     }
   }
+  MPI_Bcast(&listed, 1, MPI_INT, 0, comm);
+  if (!listed) // a partial listing would keep steps it did not see next to new ones
+    throw IoError("cannot list the steps of " + h5_ + " (damaged): move it away to start a new series");
   int n = (int)drop.size();
   MPI_Bcast(&n, 1, MPI_INT, 0, comm);
   for (int i = 0; i < n; ++i) {
@@ -102,6 +107,14 @@ void Series::add(double time, const StepWriter &write) {
   grids_.push_back(grid);
   writeIndex();
   seconds_ += MPI_Wtime() - t0;
+}
+
+long long Series::bytes() const {
+  long long b = 0;
+  struct stat st;
+  for (const std::string &p : {h5_, dir_ + "/" + stem_ + ".xmf"})
+    if (stat(p.c_str(), &st) == 0) b += (long long)st.st_size;
+  return b;
 }
 
 void Series::writeIndex() const { writeTextFile(comm_, dir_ + "/" + stem_ + ".xmf", xdmfTemporalFile(stem_, grids_)); }

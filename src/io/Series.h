@@ -26,6 +26,7 @@ public:
   int kept() const { return kept_; } // steps kept from the file at a restart
   double lastTime() const { return times_.empty() ? -1 : times_.back(); }
   double writeSeconds() const { return seconds_; }
+  long long bytes() const; // of the HDF5 file and its index, as they are on disk
   const std::string &path() const { return h5_; }
 
 private:

@@ -10,7 +10,9 @@
   - displacement is the position less the start position (zero at the first step; its
     largest horizontal value at the top spheres is the summary's tip displacement),
     fibre_id is id // spheres_per_fibre;
-  - bonds.h5 holds every bond of the fibres as a segment between two sphere centres;
+  - bonds.h5 holds every bond of the fibres as a segment between two sphere centres,
+    broken ones flagged (as many as the summary's broken_bonds), intact ones below
+    their strength;
   - the series on 1 and 2 ranks agree to 1e-8 (sorted by id);
   - fibrepost reads history and summary as the files hold them, compare() finds no
     difference between a run and its copy and finds the missing force in the other,
@@ -113,6 +115,18 @@ check(len(b["connectivity"]) == nbonds and np.array_equal(b["connectivity"].rave
 check(np.all(b["broken"] == 0) and np.max(np.abs(b["normal_stress"])) > 0,
       f"bond stresses written (largest normal {np.max(np.abs(b['normal_stress'])):.3e} Pa), none broken")
 
+# --- broken bonds stay in bonds.h5 (flagged), intact ones below their strength; 2 ranks.
+s4, out4 = run(2, "breakage", "-effects", "breakage", "-bond_tensile_strength", "1.2e5")
+if check(s4 is not None and s4["broken_bonds"] > 0, f"a run with breakage broke {s4 and s4['broken_bonds']} bonds"):
+    b4 = fp.bonds(out4)
+    intact = b4["broken"] == 0
+    check(len(b4["broken"]) == nbonds and int(b4["broken"].sum()) == s4["broken_bonds"] and
+          np.max(b4["normal_stress_ratio"][intact]) < 1 and np.max(b4["normal_stress_ratio"][intact]) > 0.1,
+          f"bonds.h5 after breakage: {len(b4['broken'])} segments, {int(b4['broken'].sum())} flagged broken (summary: "
+          f"{s4['broken_bonds']}), intact ones at most {np.max(b4['normal_stress_ratio'][intact]):.3f} of the strength")
+    first_step = fp.bonds(out4, step=0)
+    check(first_step["broken"].sum() == 0, "no bond is broken at the first series step")
+
 # --- 1 rank = 2 ranks.
 worst = 0.0
 for k, _ in enumerate(fp.series(os.path.join(out1, "particles_series.h5"))):
@@ -122,6 +136,10 @@ check(worst < 1e-8, f"particles_series on 2 ranks = 1 rank (worst relative diffe
 f1, f2 = fp.fields(out1, step=5), fp.fields(out2, step=5)
 check(rel(f2["velocity"], f1["velocity"]) < 1e-8 and rel(f2["pressure"], f1["pressure"]) < 1e-8,
       "fields_series step 5 on 2 ranks = 1 rank")
+b2 = fp.bonds(out2)
+check(len(b2["normal_stress"]) == nbonds and
+      rel(np.sort(b2["normal_stress"]), np.sort(b["normal_stress"])) < 1e-8,
+      "bonds.h5 on 2 ranks holds the same bonds and stresses as on 1 rank")
 
 # --- without the pressure-gradient force, no dataset for it.
 s3, out3 = run(1, "no_gradp", "-effects_off", "pressure_gradient_force", "-end_time", "0.0002")
