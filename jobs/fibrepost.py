@@ -35,6 +35,8 @@ def _dir(run):
 def _file(run, name, step=None):
     """A run's file `name` (NAME_series.h5 for a series step), or `run` if it is a file."""
     if os.path.isfile(run):
+        if step is not None and "_series" not in os.path.basename(run):
+            raise ValueError(f"{run}: not a series file (a step needs {name.replace('.h5', '_series.h5')})")
         return run
     return os.path.join(run, name.replace(".h5", "_series.h5") if step is not None else name)
 
@@ -117,7 +119,7 @@ def compare(run_a, run_b, rtol=1e-8):
         va, vb = a.get(k), b.get(k)
         if k not in a or k not in b:
             rows.append((k, va, vb, "missing"))
-        elif isinstance(va, (int, float)) and isinstance(vb, (int, float)) and not isinstance(va, bool):
+        elif all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (va, vb)):
             rows.append((k, va, vb, abs(va - vb) / max(abs(va), abs(vb), 1e-300)))
         else:
             rows.append((k, va, vb, None if va == vb else "differs"))

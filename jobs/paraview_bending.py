@@ -82,9 +82,13 @@ view.CameraViewUp = [0, 0, 1]
 view.CameraParallelProjection = 1
 
 
+# One framing for every frame: the last step's (the largest deflection).
+view.ViewTime = times[-1]
+view.ResetCamera()
+
+
 def frame(t, path):
     view.ViewTime = t
-    view.ResetCamera()
     Render(view)
     SaveScreenshot(path, view, ImageResolution=[w, h])
 

@@ -33,9 +33,11 @@ Messages and bytes come from PETSc's -log_view: "MPI Msg Count" / "MPI Msg Len" 
 total) and the per-stage message counts (summed over ranks); PETSc counts the point-to-point calls
 of PETSc and of fibreperm's own code (the DEM halo and migration use MPI_Isend, which petsclog.h
 counts). Per step: per Picard iteration (permeability), per fluid step and per DEM step (bending)."""
-import argparse, atexit, csv, json, math, os, re, shlex, shutil, signal, subprocess, sys, tempfile, time
+import argparse, atexit, csv, math, os, re, shlex, shutil, signal, subprocess, sys, tempfile, time
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(root, "jobs"))
+import fibrepost  # noqa: E402
 ap = argparse.ArgumentParser()
 ap.add_argument("--exe", default=os.path.join(root, "build", "fibreperm"))
 ap.add_argument("--timing-ranks", default="1,2")
@@ -162,7 +164,7 @@ def run(scene, ranks, extra, timed):
     if p.returncode != 0:
         sys.exit(f"run failed ({p.returncode}): {' '.join(cmd)}\n{stdout[-1000:]}{stderr[-2000:]}")
     try:
-        s = json.load(open(os.path.join(out, "summary.json")))
+        s = fibrepost.summary(out)
         s["_log"] = parse_log(log)
     finally:
         shutil.rmtree(out, ignore_errors=True)

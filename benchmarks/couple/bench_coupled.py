@@ -5,9 +5,11 @@ deposition in the permeability Picard loop, motion = DEM sub-steps with the coup
 hook) for the bending scene on 1 and 2 ranks, and the time to solution of one
 permeability point. Writes docs/bench_coupled.csv.
 Usage: benchmarks/couple/bench_coupled.py [--ranks 1 2]"""
-import argparse, csv, json, os, re, subprocess, tempfile
+import argparse, csv, os, re, subprocess, sys, tempfile
 
 root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(root, "jobs"))
+import fibrepost  # noqa: E402
 ap = argparse.ArgumentParser()
 ap.add_argument("--exe", default=os.path.join(root, "build", "fibreperm"))
 ap.add_argument("--ranks", type=int, nargs="+", default=[1, 2])
@@ -23,7 +25,7 @@ for name, opts in cases:
                            env=env, capture_output=True, text=True)
         if p.returncode:
             print(name, n, "FAILED", p.stderr[-500:]); continue
-        s = json.load(open(os.path.join(out, "summary.json")))
+        s = fibrepost.summary(out)
         stages = dict((m.group(1).strip(), float(m.group(2))) for m in
                       re.finditer(r"^\s*\d+:\s+([A-Za-z_ ]+):\s+(\S+)\s+\S+%", p.stdout, re.M))
         total = sum(stages.values())

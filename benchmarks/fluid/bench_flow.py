@@ -5,9 +5,11 @@ linear iterations, and the -log_view breakdown for
   * a porous slab in a slip channel at 32x16x16, 64x32x32, 128x64x64 (iteration scaling).
 Usage: benchmarks/fluid/bench_flow.py [--exe build/fibreperm] [--ranks 1 2] [--quick]
 Writes docs/bench_flow.csv. This is a benchmark, not a test: nothing is asserted."""
-import argparse, csv, json, os, re, subprocess, sys, tempfile, time
+import argparse, csv, os, re, subprocess, sys, tempfile, time
 
 root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(root, "jobs"))
+import fibrepost  # noqa: E402
 ap = argparse.ArgumentParser()
 ap.add_argument("--exe", default=os.path.join(root, "build", "fibreperm"))
 ap.add_argument("--ranks", type=int, nargs="+", default=[1, 2])
@@ -39,7 +41,7 @@ for name, opts in cases:
         if p.returncode != 0:
             print(f"{name} np{n}: FAILED\n{p.stderr[-2000:]}")
             continue
-        s = json.load(open(os.path.join(out, "summary.json")))
+        s = fibrepost.summary(out)
         ev = {}
         for e in stage_events:
             m = re.search(rf"^{e}\s+\d+\s+\S+\s+(\S+)", p.stdout, re.M)

@@ -16,15 +16,27 @@ if [ -z "${DISPLAY:-}" ]; then
     echo "SKIP: no display and no xvfb-run (Debian: apt-get install xvfb)"
     exit 77
   fi
-  run=(xvfb-run -a -s "-screen 0 1280x1024x24" pvbatch)
+  # A display number of its own: two xvfb-run -a started together can both take :99.
+  run=(xvfb-run -a -n $((100 + $$ % 800)) -s "-screen 0 1280x1024x24" pvbatch)
 fi
 work=$(mktemp -d /tmp/fibreperm_paraview_XXXXXX)
 trap 'rm -rf "$work"' EXIT
 mpirun --oversubscribe -n 2 "$FIBREPERM_EXE" -options_file "$FIBREPERM_SOURCE_DIR/input/bending.opts" \
   -bond_normal_stiffness 1.85e12 -inlet_velocity 0.05 -couple_interval 10000 -end_time 0.001 \
   -output_interval 0.0001 -output_dir "$work/run" > "$work/run.log" 2>&1 || { cat "$work/run.log"; exit 1; }
-"${run[@]}" "$FIBREPERM_SOURCE_DIR/jobs/paraview_bending.py" "$work/run" --out "$work/fibres.png" \
-  > "$work/pv.log" 2>&1 || { cat "$work/pv.log"; echo "FAIL: pvbatch failed"; exit 1; }
+# Xvfb sometimes is not ready when pvbatch connects ("bad X server connection"): that
+# alone is retried, twice at most; any other failure fails the test.
+for attempt in 1 2 3; do
+  if "${run[@]}" "$FIBREPERM_SOURCE_DIR/jobs/paraview_bending.py" "$work/run" --out "$work/fibres.png" \
+    > "$work/pv.log" 2>&1; then
+    break
+  fi
+  if [ "$attempt" -lt 3 ] && grep -q "bad X server connection" "$work/pv.log"; then
+    echo "note: the X server was not ready (attempt $attempt); again"
+    continue
+  fi
+  cat "$work/pv.log"; echo "FAIL: pvbatch failed"; exit 1
+done
 grep -E "time steps|wrote" "$work/pv.log"
 fail=0
 for kind in particles fields bonds; do
