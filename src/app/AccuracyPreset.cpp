@@ -105,6 +105,7 @@ double builtThickness(const std::string &scene, const std::array<double, 3> &L, 
     dem::FibreSpec f;
     f.diameter = realValue(scene, "-fibre_diameter");
     f.length = realValue(scene, "-fibre_length");
+    if (f.length <= 0) f.length = L[2]; // readFibreLength's contract
     f.spacingRatio = realValue(scene, "-fibre_sphere_spacing");
     BundleSetup b;
     b.porosity = realValue(scene, "-fibre_porosity");

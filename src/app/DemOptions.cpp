@@ -11,10 +11,19 @@ dem::FibreVolume readFibreVolume(OptionReader &opt) {
              : dem::FibreVolume::Cylinder;
 }
 
-void FibreSetup::read(OptionReader &opt, double defaultLength) {
+double readFibreLength(OptionReader &opt, double sceneLength, const std::string &what) {
+  const double L = opt.real("-fibre_length", 0.0, "m", ("fibre length; 0: " + what).c_str(), 0.0);
+  return L > 0 ? L : sceneLength;
+}
+
+double readDampingCoefficient(OptionReader &opt) {
+  return opt.real("-damping_coefficient", 0.7, "", "local damping alpha (with effect 'damping')", 0.0, 1.0, false);
+}
+
+void FibreSetup::read(OptionReader &opt, double defaultLength, const std::string &lengthWhat) {
   opt.group("Fibres");
   fibre.diameter = opt.real("-fibre_diameter", 80e-6, "m", "fibre (sphere) diameter d", 0.0, 1e300, true);
-  fibre.length = opt.real("-fibre_length", defaultLength, "m", "fibre length", 0.0, 1e300, true);
+  fibre.length = readFibreLength(opt, defaultLength, lengthWhat);
   fibre.density = opt.real("-fibre_density", 1500.0, "kg/m^3",
                            "fibre material density (mass scaling up to 1e12 accepted; below 1e-3 the masses lose precision)",
                            1e-3, 1e12);

@@ -59,7 +59,7 @@ public:
     def.sideY = mesh::SideKind::Periodic;
     def.sideZ = mesh::SideKind::Slip;
     set_.read(opt, def);
-    fibre_.read(opt, opt.helpOnly() ? 0.0032 : set_.grid.length[2]);
+    fibre_.read(opt, opt.helpOnly() ? 0.0032 : set_.grid.length[2], "the domain height Lz");
     opt.group("Bundle");
     bundle_.readBundle(opt);
     bundle_.readLayout(opt);
@@ -92,7 +92,7 @@ public:
     }
     bundle_.readVoidFraction(opt);
     coupling_.readCoupling(opt);
-    damping_ = opt.real("-damping_coefficient", 0.7, "", "local damping alpha (with effect 'damping')", 0.0, 1.0, false);
+    damping_ = readDampingCoefficient(opt);
     opt.group("Checkpoint and restart");
     ckInterval_ = opt.real("-checkpoint_interval", 0.0, "s",
                            "simulated time between checkpoints (DIR/checkpoint.h5, replaced atomically; one more at the "

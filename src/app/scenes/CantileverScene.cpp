@@ -13,13 +13,13 @@ public:
   std::vector<std::string> requiredEffects() const override { return {"motion", "bonds", "damping"}; }
   std::vector<int> grid() const override { return {}; }
   void readOptions(OptionReader &opt) override {
-    fibre_.read(opt, 1.6e-3);
+    fibre_.read(opt, 1.6e-3, "1.6 mm");
     opt.group("cantilever scene");
     p_.loadPerLength = opt.real("-load_per_length", 1e-4, "N/m", "uniform lateral load q along +x", 0.0, 1e300, true);
     p_.clampedSpheres = opt.integer("-cantilever_clamped_spheres", 1, "spheres clamped at the base", 1);
     p_.tolerance = opt.real("-cantilever_tolerance", 1e-6, "", "equilibrium: unbalanced force over load", 0.0, 1.0, true);
     p_.maxSteps = opt.integer("-cantilever_max_steps", 20000000, "step cap to reach equilibrium", 1);
-    p_.dampingCoefficient = opt.real("-damping_coefficient", 0.7, "", "local damping alpha", 0.0, 1.0, false);
+    p_.dampingCoefficient = readDampingCoefficient(opt);
   }
   void setup(RunContext &ctx) override {
     fibre_.applyEffects(ctx.effects);

@@ -50,7 +50,7 @@ public:
     thickness_ = bundle_.thickness;
     model_ = opt.text("-bundle_model", "particles", "fibres as spheres, or a homogeneous bed of the same fibres",
                       {"particles", "homogeneous"});
-    fibre_.length = opt.real("-fibre_length", 0.0, "m", "fibre length along z; 0: the domain height Lz", 0.0);
+    fibre_.length = readFibreLength(opt, set_.grid.length[2], "the domain height Lz");
     bundle_.readLayout(opt);
     if (model_ == "particles" || opt.helpOnly()) {
       bundle_.readVoidFraction(opt);
@@ -58,7 +58,6 @@ public:
     }
     coupling_.readCoupling(opt);
     if (opt.helpOnly()) return;
-    if (fibre_.length == 0) fibre_.length = set_.grid.length[2];
     bundle_.checkFits(set_.grid, fibre_.length);
     if (fibre_.diameter > std::min(set_.grid.length[1], thickness_))
       throw InputError("-fibre_diameter " + fmt(fibre_.diameter) + " m does not fit in the bundle (-bundle_thickness " +

@@ -13,11 +13,11 @@ public:
   std::vector<std::string> requiredEffects() const override { return {"motion", "bonds"}; }
   std::vector<int> grid() const override { return {}; }
   void readOptions(OptionReader &opt) override {
-    fibre_.read(opt, 1.6e-3);
+    fibre_.read(opt, 1.6e-3, "1.6 mm");
     opt.group("tension scene");
     p_.strainRate = opt.real("-tension_strain_rate", 0.0, "1/s", "pull rate; 0: quasi-static (200 axial wave transits to break)", 0.0);
     p_.gripSpheres = opt.integer("-tension_grip_spheres", 1, "spheres held at each end", 1);
-    p_.dampingCoefficient = opt.real("-damping_coefficient", 0.7, "", "local damping alpha", 0.0, 1.0, false);
+    p_.dampingCoefficient = readDampingCoefficient(opt);
   }
   void setup(RunContext &ctx) override {
     fibre_.applyEffects(ctx.effects);
