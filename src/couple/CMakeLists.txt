@@ -14,6 +14,6 @@ foreach(h ${closure_headers})
 endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/couple/DragClosureStyles.h CONTENT "${closure_styles}")
 add_library(fibreperm_couple SphereBox.cpp Footprint.cpp GhostDeposit.cpp VoidFraction.cpp
-  Interpolation.cpp FluidForces.cpp Exchange.cpp Coupler.cpp ${closure_sources})
+  Interpolation.cpp FluidForces.cpp ExchangeDeposition.cpp Coupler.cpp ${closure_sources})
 target_include_directories(fibreperm_couple PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 target_link_libraries(fibreperm_couple PUBLIC fibreperm_fvm fibreperm_dem)

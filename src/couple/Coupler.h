@@ -10,7 +10,7 @@
 //                 sub-steps, where frozenForce relaxes the drag exactly over each step
 // A fixed bed in a steady solve runs sampleForces + deposit before every Picard
 // iteration (attachSteady); a transient scene calls the four in its step.
-#include "couple/Exchange.h"
+#include "couple/ExchangeDeposition.h"
 #include "couple/FluidForces.h"
 #include "couple/Interpolation.h"
 #include "couple/VoidFraction.h"

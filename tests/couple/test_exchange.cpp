@@ -7,7 +7,7 @@
 #include "CoupleTest.h"
 #include "couple/Coupler.h"
 #include "couple/closures/DiFelice.h"
-#include "couple/Exchange.h"
+#include "couple/ExchangeDeposition.h"
 #include "couple/FluidForces.h"
 #include "couple/SphereBox.h"
 #include "couple/Interpolation.h"

@@ -1,4 +1,4 @@
-#include "couple/Exchange.h"
+#include "couple/ExchangeDeposition.h"
 
 namespace couple {
 
