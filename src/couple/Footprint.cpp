@@ -36,13 +36,12 @@ FootprintBuilder::FootprintBuilder(const mesh::Grid &grid, VoidFractionMethod me
     // 2 radial shells x 4 polar bands x 8 sectors of equal volume; each point at
     // the shell's median radius, the band's mid cos(theta), the sector's mid angle.
     const int nr = 2, nt = 4, np = 8;
-    const double pi = 3.14159265358979323846;
     for (int a = 0; a < nr; ++a) {
       const double rr = std::cbrt((a + 0.5) / nr);
       for (int b = 0; b < nt; ++b) {
         const double ct = -1 + (2.0 * b + 1) / nt, st = std::sqrt(1 - ct * ct);
         for (int c = 0; c < np; ++c) {
-          const double ph = 2 * pi * (c + 0.5 + 0.5 * b) / np; // stagger bands
+          const double ph = 2 * M_PI * (c + 0.5 + 0.5 * b) / np; // stagger bands
           divided_.push_back({rr * st * std::cos(ph), rr * st * std::sin(ph), rr * ct});
         }
       }

@@ -6,7 +6,6 @@
 namespace couple {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kGauss = 16;
 
 // Gauss-Legendre nodes/weights on [-1,1] by Newton on P_n (computed once).
@@ -15,7 +14,7 @@ struct Gauss {
   Gauss() {
     const int n = kGauss;
     for (int i = 0; i < n; ++i) {
-      double t = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 1;
+      double t = std::cos(M_PI * (i + 0.75) / (n + 0.5)), dp = 1;
       for (int it = 0; it < 100; ++it) {
         double p0 = 1, p1 = t;
         for (int k = 2; k <= n; ++k) {
@@ -41,7 +40,7 @@ const Gauss &gauss() {
 // Area of the disk inside {y >= b}.
 double halfArea(double rho, double b) {
   if (b >= rho) return 0;
-  if (b <= -rho) return kPi * rho * rho;
+  if (b <= -rho) return M_PI * rho * rho;
   return rho * rho * std::acos(b / rho) - b * std::sqrt(rho * rho - b * b);
 }
 
@@ -63,7 +62,7 @@ double quadrantArea(double rho, double b, double c) {
 
 double diskRectangleArea(double rho, double y0, double y1, double z0, double z1) {
   if (rho <= 0 || y1 <= y0 || z1 <= z0) return 0;
-  if (y0 <= -rho && y1 >= rho && z0 <= -rho && z1 >= rho) return kPi * rho * rho;
+  if (y0 <= -rho && y1 >= rho && z0 <= -rho && z1 >= rho) return M_PI * rho * rho;
   const double a = quadrantArea(rho, y0, z0) - quadrantArea(rho, y1, z0) - quadrantArea(rho, y0, z1) +
                    quadrantArea(rho, y1, z1);
   return std::max(0.0, a);
@@ -126,7 +125,7 @@ double sphereBoxVolume(const double c[3], double r, const double lo[3], const do
     const double xa = br[p], xb = br[p + 1];
     if (xb - xa <= 0) continue;
     const double m = 0.5 * (xa + xb), h = 0.5 * (xb - xa);
-    const double t0 = -0.5 * kPi, t1 = 0.5 * kPi;
+    const double t0 = -0.5 * M_PI, t1 = 0.5 * M_PI;
     v += adapt(adapt, m, h, t0, t1, rule(m, h, t0, t1), 0);
   }
   return v;

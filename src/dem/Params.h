@@ -8,7 +8,7 @@ namespace dem {
 enum class ContactModel { LinearSpringDashpot, HertzMindlin };
 
 // Particle-particle and particle-wall contact law. Damping follows the
-// restitution coefficient (LIGGGHTS / Tsuji form, see ContactKernel.h).
+// restitution coefficient (LIGGGHTS / Tsuji form: ContactLaw.h).
 struct ContactParams {
   ContactModel model = ContactModel::HertzMindlin;
   double youngsModulus = 5e6;   // Pa (Hertz-Mindlin)

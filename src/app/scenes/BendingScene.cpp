@@ -34,7 +34,6 @@
 namespace app {
 namespace {
 
-const double kPi = 3.14159265358979323846;
 // First cantilever eigenvalue: beta_1 L = 1.8751, omega_1 = beta_1^2 sqrt(EI / (m' L^4)).
 const double kBeta1L = 1.87510406871196;
 
@@ -392,7 +391,7 @@ public:
     const int nf = (int)layout_.centres.size();
     const double Lb = layout_.spacing;
     const double L = (nsf_ - clamped_) * Lb;
-    const double EI = bendingStiffness(), I = kPi * std::pow(fibreSpec_.diameter, 4) / 64, E = EI / I;
+    const double EI = bendingStiffness(), I = M_PI * std::pow(fibreSpec_.diameter, 4) / 64, E = EI / I;
     // Per fibre: total fluid load x, its drag part, discrete-load deflection, tip x.
     std::vector<double> loc(4 * (size_t)nf, 0.0), glob(4 * (size_t)nf, 0.0);
     const dem::Particles &P = dem_->particles();
@@ -573,7 +572,7 @@ private:
   // k_bn pi R^4/4 per relative rotation over L_b (docs/dem.md).
   double bendingStiffness() const {
     const double R = fibre_.bond.radiusRatio * 0.5 * fibreSpec_.diameter;
-    return fibre_.bond.normalStiffness * layout_.spacing * kPi * std::pow(R, 4) / 4;
+    return fibre_.bond.normalStiffness * layout_.spacing * M_PI * std::pow(R, 4) / 4;
   }
   // First bending period of a free fibre as a cantilever of the beam length, with its
   // mass per length (the spheres' mass over the fibre length).
@@ -582,7 +581,7 @@ private:
     for (int k = 0; k < nsf_; ++k) mass += fibreSpec_.density * dem::segmentVolume(fibreSpec_, k);
     const double L = (nsf_ - clamped_) * layout_.spacing, perLength = mass / fibreSpec_.length;
     const double omega = kBeta1L * kBeta1L * std::sqrt(bendingStiffness() / (perLength * std::pow(L, 4)));
-    return 2 * kPi / omega;
+    return 2 * M_PI / omega;
   }
   // The DEM step that falls on simulated time t, and the time of DEM step n, on the
   // events' clock (from the start, or from a checkpoint whose DEM step length changed).

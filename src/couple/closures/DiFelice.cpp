@@ -4,7 +4,6 @@
 namespace couple {
 
 double DiFelice::coefficient(double d, double n, double slip, double rho, double mu) {
-  const double pi = 3.14159265358979323846;
   const double re = n * rho * d * slip / mu;
   double cdSlip; // Cd |w|
   double chi;
@@ -17,7 +16,7 @@ double DiFelice::coefficient(double d, double n, double slip, double rho, double
     const double l = 1.5 - std::log10(re);
     chi = 3.7 - 0.65 * std::exp(-0.5 * l * l);
   }
-  return 0.125 * cdSlip * rho * pi * d * d * n * n * std::pow(n, -chi);
+  return 0.125 * cdSlip * rho * M_PI * d * d * n * n * std::pow(n, -chi);
 }
 
 DragCoefficients DiFeliceClosure::perLength(double n, double slipT, double slipA) const {

@@ -8,7 +8,6 @@ namespace couple {
 namespace fibre_array {
 namespace {
 
-const double kPi = 3.14159265358979323846;
 
 // Sangani & Acrivos (1982) Table 1 (../shared/reference): drag per length F/(mu U) of a
 // square array, U superficial.
@@ -19,12 +18,12 @@ const int kSaN = 9;
 // Square-array lubrication limit (Sangani & Acrivos): F/(mu U) = 9 pi/(2 sqrt 2) e^(-5/2),
 // e = 1 - sqrt(4 phi / pi) the gap over d.
 double squareLubrication(double phi) {
-  const double e = 1 - std::sqrt(4 * phi / kPi);
-  return 9 * kPi / (2 * std::sqrt(2.0)) * std::pow(e, -2.5);
+  const double e = 1 - std::sqrt(4 * phi / M_PI);
+  return 9 * M_PI / (2 * std::sqrt(2.0)) * std::pow(e, -2.5);
 }
 // Square-array dilute expansion (Sangani & Acrivos): F/(mu U) = 4 pi / (-ln(phi)/2 - 0.738 + phi - 0.887 phi^2 + 2.038 phi^3).
 double squareDilute(double phi) {
-  return 4 * kPi / (-0.5 * std::log(phi) - 0.738 + phi - 0.887 * phi * phi + 2.038 * phi * phi * phi);
+  return 4 * M_PI / (-0.5 * std::log(phi) - 0.738 + phi - 0.887 * phi * phi + 2.038 * phi * phi * phi);
 }
 
 // Monotone cubic Hermite (Fritsch-Carlson) through (x[i], y[i]) at x.
@@ -85,13 +84,13 @@ void checkPhi(FibreArrangement a, double phi) {
 } // namespace
 
 double closestPacking(FibreArrangement a) {
-  return a == FibreArrangement::Square ? kPi / 4 : kPi / (2 * std::sqrt(3.0));
+  return a == FibreArrangement::Square ? M_PI / 4 : M_PI / (2 * std::sqrt(3.0));
 }
 
 double transverse(FibreArrangement a, double phi) {
   checkPhi(a, phi);
-  if (a == FibreArrangement::Square) return kPi / (4 * phi * squareDrag(phi));
-  const double C = 16 / (9 * kPi * std::sqrt(6.0)), phiMax = closestPacking(a);
+  if (a == FibreArrangement::Square) return M_PI / (4 * phi * squareDrag(phi));
+  const double C = 16 / (9 * M_PI * std::sqrt(6.0)), phiMax = closestPacking(a);
   const double w = smoothstep(0.30, 0.45, phi);
   if (w <= 0) return drummondTahirHexagonal(phi);
   if (w >= 1) return gebartTransverse(C, phiMax, phi);
