@@ -24,7 +24,7 @@ using namespace dem;
 
 static int readBed(DemSystem &sys, const char *file, double rho) {
   std::ifstream in(file);
-  if (!in) throw std::runtime_error(std::string("cannot open ") + file);
+  if (!in) throw std::runtime_error(std::string("cannot open ") + file + " (give the bed with -bed FILE)");
   std::string line;
   std::getline(in, line); // header id,x,y,z,d
   int n = 0;
@@ -61,11 +61,9 @@ int main(int argc, char **argv) {
   PetscBool hasBed = PETSC_FALSE;
   PetscOptionsGetString(nullptr, nullptr, "-bed", bed, sizeof bed, &hasBed);
   if (!hasBed) {
-    // shared/ sits beside the repository.
+    // shared/ sits beside the source tree (FIBREPERM_SOURCE_DIR, else the tree built from).
     const char *src = std::getenv("FIBREPERM_SOURCE_DIR");
-    std::snprintf(bed, sizeof bed, "%s/../shared/bench/caseA_settled_bed.csv", src ? src : ".");
-    std::ifstream t(bed);
-    if (!t) std::snprintf(bed, sizeof bed, "/work/shared/bench/caseA_settled_bed.csv");
+    std::snprintf(bed, sizeof bed, "%s/../shared/bench/caseA_settled_bed.csv", src ? src : FIBREPERM_BUILT_SOURCE_DIR);
   }
   int size, rank;
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
