@@ -7,17 +7,13 @@
   * on the permeability scene, `accurate` is closer than `fast` to the closure's closed
     form of the uniform bed at the bundle's porosity (closure_dimensionless_permeability),
     and within 1 % of it (the rest is the cells cut by the bundle's faces, docs/accuracy.md)."""
-import json, os, subprocess, sys, tempfile
+import os, subprocess, sys, tempfile
 
-exe, src = os.environ["FIBREPERM_EXE"], os.environ["FIBREPERM_SOURCE_DIR"]
-passed = failed = 0
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from apptest import EXE as exe, SRC as src, Checks, fibreperm
 
+check = Checks()
 
-def check(ok, what):
-    global passed, failed
-    print(("PASS " if ok else "FAIL ") + what)
-    sys.stdout.flush()
-    passed, failed = passed + bool(ok), failed + (not ok)
 
 
 def opts_without_grid(name):
@@ -31,11 +27,7 @@ def opts_without_grid(name):
 
 
 def run(ofile, *extra, np=2):
-    out = tempfile.mkdtemp()
-    p = subprocess.run(["mpirun", "--oversubscribe", "-n", str(np), exe, "-options_file", ofile, "-output_dir", out,
-                        *extra], capture_output=True, text=True)
-    sp = os.path.join(out, "summary.json")
-    s = json.load(open(sp)) if os.path.exists(sp) else None
+    s, p, _ = fibreperm(np, "-options_file", ofile, *extra)
     return p, s
 
 
@@ -111,5 +103,4 @@ if len(K) == 2:
 else:
     check(False, "permeability fast and accurate ran")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+check.finish()

@@ -8,32 +8,26 @@ The case is input/bending.opts with stiffer bonds (10 x k_bn: the fibres settle
 10 x faster) and a faster inlet, so it is near steady within a few ms.
 Usage: bending.py NRANKS (the rank count of this ctest entry; the comparison run
 uses the other of 1 and 2)."""
-import json, os, subprocess, sys, tempfile
+import os, sys
 
-exe, src = os.environ["FIBREPERM_EXE"], os.environ["FIBREPERM_SOURCE_DIR"]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from apptest import Checks, fibreperm, input_file
+
+check = Checks()
 np = sys.argv[1] if len(sys.argv) > 1 else "1"
 other = "2" if np == "1" else "1"
-passed = failed = 0
 
-def check(ok, what):
-    global passed, failed
-    print(("PASS " if ok else "FAIL ") + what)
-    passed, failed = passed + ok, failed + (not ok)
 
 CASE = ["-bond_normal_stiffness", "1.85e12", "-inlet_velocity", "0.05", "-end_time", "0.007",
         "-couple_interval", "10000", "-output_interval", "0.0005",
         "-flow_linear_rtol", "1e-12", "-flow_picard_rtol", "1e-12"]
 
 def run(ranks, *extra):
-    out = tempfile.mkdtemp()
-    p = subprocess.run(["mpirun", "--oversubscribe", "-n", ranks, exe, "-options_file",
-                        os.path.join(src, "input", "bending.opts"), "-output_dir", out, *extra],
-                       capture_output=True, text=True)
+    s, p, out = fibreperm(ranks, "-options_file", input_file("bending.opts"), *extra)
     print(p.stdout)
-    if p.returncode != 0:
+    if s is None:
         print(p.stderr)
-        return None, out, p
-    return json.load(open(os.path.join(out, "summary.json"))), out, p
+    return s, out, p
 
 s, out, _ = run(np, *CASE)
 check(s is not None, f"bending scene ran on {np} rank(s)")
@@ -102,5 +96,4 @@ if s:
           f"default fluid step {s['fluid_dt_s']:.5g} s = T1/20 = {t1 / 20:.5g} s to within a DEM step "
           f"({t1 / s['fluid_dt_s']:.2f} fluid steps per period)")
     check(s["fluid_steps"] >= math.floor(20 * 0.003 / t1), f"{s['fluid_steps']} fluid steps in 3 ms (>= 20 per period)")
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+check.finish()

@@ -3,25 +3,20 @@
 them: the summary must carry the contract keys and agree with theory
 (tension: E = k_bn L_b and the strength within 1 %; cantilever: Euler-Bernoulli
 within 3 %). Usage: scenes.py NRANKS"""
-import json, os, subprocess, sys, tempfile
+import os, sys
 
-exe, src = os.environ["FIBREPERM_EXE"], os.environ["FIBREPERM_SOURCE_DIR"]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from apptest import Checks, fibreperm, input_file
+
+check = Checks()
 np = sys.argv[1] if len(sys.argv) > 1 else "1"
-passed = failed = 0
 
-def check(ok, what):
-    global passed, failed
-    print(("PASS " if ok else "FAIL ") + what)
-    passed, failed = passed + ok, failed + (not ok)
 
 def run(opts, *extra):
-    out = tempfile.mkdtemp()
-    p = subprocess.run(["mpirun", "--oversubscribe", "-n", np, exe, "-options_file", os.path.join(src, "input", opts),
-                        "-output_dir", out, *extra], capture_output=True, text=True)
-    if p.returncode != 0:
+    s, p, out = fibreperm(np, "-options_file", input_file(opts), *extra)
+    if s is None:
         print(p.stdout, p.stderr)
-        return None, out
-    return json.load(open(os.path.join(out, "summary.json"))), out
+    return s, out
 
 s, out = run("tension.opts")
 check(s is not None, "tension scene ran")
@@ -68,5 +63,4 @@ for extra in (["-flow_pc_type", "lu", "-flow_pc_factor_mat_solver_type", "mumps"
         check(rel < 1e-8, f"porous_slab ({tag}) dp {s['pressure_drop_Pa']:.12g} vs default solver {ref['pressure_drop_Pa']:.12g} ({rel:.1e} < 1e-8)")
     if s and "lu" in extra:
         check(s["velocity_preconditioner"] == "none", f"porous_slab ({tag}) reports no velocity block ({s['velocity_preconditioner']})")
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+check.finish()

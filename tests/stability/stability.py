@@ -7,16 +7,13 @@ summary.json. Every run has a timeout.
 Usage: stability.py GROUP   (flow | dem | bending)"""
 import json, math, os, re, subprocess, sys, tempfile
 
-exe, src = os.environ["FIBREPERM_EXE"], os.environ["FIBREPERM_SOURCE_DIR"]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from apptest import EXE as exe, SRC as src, Checks
+
+check = Checks()
 group = sys.argv[1] if len(sys.argv) > 1 else "flow"
-passed = failed = 0
 BAD = re.compile(r"\b(nan|-?inf|infinity)\b", re.I)
 
-
-def check(ok, what):
-    global passed, failed
-    print(("PASS " if ok else "FAIL ") + what, flush=True)
-    passed, failed = passed + bool(ok), failed + (not ok)
 
 
 def run(np, opts, *extra, timeout=120):
@@ -226,5 +223,4 @@ elif group == "bending":
         check(d < 1e-6, f"bending: tip on 2 and 3 ranks equals 1 rank to {d:.1e} (< 1e-6)")
 else:
     sys.exit(f"unknown group {group}")
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+check.finish()
