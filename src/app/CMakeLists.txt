@@ -1,6 +1,6 @@
 add_library(fibreperm_app AccuracyPreset.cpp Options.cpp Effects.cpp Output.cpp ParticleOutput.cpp Scene.cpp FluidOptions.cpp
             scenes/ZoneFlow.cpp scenes/PorousSlabScene.cpp scenes/PermeabilityScene.cpp
-            DemOptions.cpp BundleOptions.cpp scenes/TensionScene.cpp scenes/CantileverScene.cpp
+            DemOptions.cpp BundleOptions.cpp scenes/TensionScene.cpp scenes/TensionTest.cpp scenes/CantileverScene.cpp scenes/CantileverTest.cpp
             scenes/BendingScene.cpp)
 target_link_libraries(fibreperm_app PUBLIC fibreperm_couple fibreperm_io)
 add_executable(fibreperm main.cpp)

@@ -3,11 +3,12 @@
 // bending stiffness E I = k_bn L_b pi R^4 / 4, R = lambda d/2 (lambda = 1 and 0.5),
 // L = clamp-centre to tip-centre distance.
 #include "DemTest.h"
-#include "dem/CantileverTest.h"
+#include "app/scenes/CantileverTest.h"
 #include <cmath>
 #include <cstdio>
 
 using namespace dem;
+using namespace app;
 
 int main(int argc, char **argv) {
   PetscInitialize(&argc, &argv, nullptr, nullptr);

@@ -3,10 +3,11 @@
 // drops to ~0 after the break), at bond radius ratios lambda = 1 and 0.5. Runs on
 // any number of ranks (fibre split along z).
 #include "DemTest.h"
-#include "dem/TensionTest.h"
+#include "app/scenes/TensionTest.h"
 #include <cstdio>
 
 using namespace dem;
+using namespace app;
 
 static void one(const char *name, double kbn, double kbs, double sigmaT, int n, int grips, double lambda = 1.0) {
   TensionParams p;

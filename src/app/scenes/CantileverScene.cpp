@@ -1,7 +1,7 @@
 // cantilever: one fibre, base clamped, uniform lateral load per length, no fluid.
 #include "app/DemOptions.h"
 #include "app/Scene.h"
-#include "dem/CantileverTest.h"
+#include "app/scenes/CantileverTest.h"
 
 namespace app {
 namespace {
@@ -30,7 +30,7 @@ public:
   }
   bool run(RunContext &ctx, Json &s, std::string &failure) override {
     PetscLogStagePush(ctx.effects.stage("bonds"));
-    dem::CantileverResult r = dem::runCantilever(ctx.comm, p_);
+    app::CantileverResult r = app::runCantilever(ctx.comm, p_);
     PetscLogStagePop();
     ctx.say("  DEM time step %.4g s (critical %.4g s), %ld steps\n", r.dt, r.criticalDt, r.steps);
     if (!r.converged) {
@@ -56,7 +56,7 @@ public:
 
 private:
   FibreSetup fibre_;
-  dem::CantileverParams p_;
+  app::CantileverParams p_;
 };
 
 } // namespace

@@ -1,7 +1,7 @@
 // tension (seed Fig. 1): one fibre pulled apart at a constant strain rate, no fluid.
 #include "app/DemOptions.h"
 #include "app/Scene.h"
-#include "dem/TensionTest.h"
+#include "app/scenes/TensionTest.h"
 
 namespace app {
 namespace {
@@ -29,7 +29,7 @@ public:
   }
   bool run(RunContext &ctx, Json &s, std::string &failure) override {
     PetscLogStagePush(ctx.effects.stage("bonds"));
-    dem::TensionResult r = dem::runTension(ctx.comm, p_);
+    app::TensionResult r = app::runTension(ctx.comm, p_);
     PetscLogStagePop();
     ctx.say("  DEM time step %.4g s (critical %.4g s), strain rate %.4g 1/s, %ld steps\n", r.dt, r.criticalDt,
             r.strainRate, r.steps);
@@ -53,7 +53,7 @@ public:
 
 private:
   FibreSetup fibre_;
-  dem::TensionParams p_;
+  app::TensionParams p_;
 };
 
 } // namespace

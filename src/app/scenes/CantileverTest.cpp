@@ -1,11 +1,12 @@
-#include "dem/CantileverTest.h"
+#include "app/scenes/CantileverTest.h"
 #include "mesh/Decomposition.h"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-namespace dem {
+namespace app {
+using namespace dem; // the drivers speak the DEM's types
 
 CantileverResult runCantilever(MPI_Comm comm, const CantileverParams &p) {
   int size;
@@ -92,4 +93,4 @@ CantileverResult runCantilever(MPI_Comm comm, const CantileverParams &p) {
   return res;
 }
 
-} // namespace dem
+} // namespace app

@@ -14,14 +14,14 @@
 #include "dem/Params.h"
 #include <mpi.h>
 
-namespace dem {
+namespace app {
 
 // The largest beam-theory tip deflection over L the cantilever accepts.
 constexpr double kMaxCantileverDeflection = 0.1;
 
 struct CantileverParams {
-  FibreSpec fibre;             // fibre.ends ignored (bottom clamped)
-  BondParams bond;
+  dem::FibreSpec fibre;             // fibre.ends ignored (bottom clamped)
+  dem::BondParams bond;
   int clampedSpheres = 1;
   double loadPerLength = 0;    // q, N/m; <= 0: load giving a beam-theory tip deflection of 1 % of L
   bool uniformLumping = false;
@@ -44,4 +44,4 @@ struct CantileverResult {
 
 CantileverResult runCantilever(MPI_Comm comm, const CantileverParams &p);
 
-} // namespace dem
+} // namespace app

@@ -12,14 +12,14 @@
 #include <mpi.h>
 #include <vector>
 
-namespace dem {
+namespace app {
 
 // The fewest DEM steps a pull may take to the break strain (the curve is sampled on them).
 constexpr double kMinStepsToBreak = 100;
 
 struct TensionParams {
-  FibreSpec fibre;          // geometry and density (fibre.ends is ignored)
-  BondParams bond;          // stiffness, lambda, strengths
+  dem::FibreSpec fibre;          // geometry and density (fibre.ends is ignored)
+  dem::BondParams bond;          // stiffness, lambda, strengths
   double strainRate = 0;    // 1/s; <= 0: quasi-static auto (break after ~transitsToBreak axial wave transits)
   double transitsToBreak = 200;
   double maxStrain = 0;     // stop if unbroken; <= 0: 3x the expected break strain (0.01 if unbreakable)
@@ -52,4 +52,4 @@ struct TensionResult {
 // Collective on comm; the fibre is split along z over the ranks.
 TensionResult runTension(MPI_Comm comm, const TensionParams &p);
 
-} // namespace dem
+} // namespace app

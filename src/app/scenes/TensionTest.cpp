@@ -1,4 +1,4 @@
-#include "dem/TensionTest.h"
+#include "app/scenes/TensionTest.h"
 #include "dem/TimeStep.h"
 #include "mesh/Decomposition.h"
 #include <algorithm>
@@ -6,7 +6,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-namespace dem {
+namespace app {
+using namespace dem; // the drivers speak the DEM's types
 
 TensionResult runTension(MPI_Comm comm, const TensionParams &p) {
   int size;
@@ -119,4 +120,4 @@ TensionResult runTension(MPI_Comm comm, const TensionParams &p) {
   return res;
 }
 
-} // namespace dem
+} // namespace app
