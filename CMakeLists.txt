@@ -25,7 +25,9 @@ target_compile_options(fibreperm_deps INTERFACE $<BUILD_INTERFACE:-Wall -Wextra 
 
 include(cmake/FibrepermTesting.cmake)
 
-# Dependencies run one way: mesh <- fvm, mesh <- dem, (fvm, dem) <- couple, io <- app.
+# Dependencies run one way: sys <- mesh <- fvm, mesh <- dem, (fvm, dem) <- couple, (fvm, dem) <- io,
+# (couple, io) <- app.
+add_subdirectory(src/sys)
 add_subdirectory(src/mesh)
 add_subdirectory(src/fvm)
 add_subdirectory(src/dem)

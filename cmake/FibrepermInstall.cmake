@@ -5,10 +5,10 @@
 #     P/bin/fibreperm
 #     P/share/fibreperm/input/*.opts           the scenes' options files
 #     P/share/doc/fibreperm/                   docs/
-#     P/lib/libfibreperm_{mesh,fvm,dem,couple,io}.a
+#     P/lib/libfibreperm_{sys,mesh,fvm,dem,couple,io}.a
 #     P/include/fibreperm/<module>/...         src/<module>/**/*.h (+ couple/DragClosureStyles.h)
 #     P/lib/cmake/fibreperm/                   fibrepermConfig.cmake, ...ConfigVersion.cmake,
-#                                              fibrepermTargets.cmake (fibreperm::mesh ... ::io)
+#                                              fibrepermTargets.cmake (fibreperm::sys ... ::io)
 #
 # A project using it: find_package(fibreperm REQUIRED) and link fibreperm::couple (or
 # any other); the includes keep the source tree's form, #include "mesh/Grid.h".
@@ -17,8 +17,8 @@ include(CMakePackageConfigHelpers)
 
 set(FIBREPERM_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/fibreperm)
 set(FIBREPERM_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/fibreperm)
-# The libraries a project can link, in dependency order (mesh <- fvm, dem <- couple, io).
-set(FIBREPERM_LIBRARY_MODULES mesh fvm dem couple io)
+# The libraries a project can link, in dependency order (sys <- mesh <- fvm, dem <- couple, io).
+set(FIBREPERM_LIBRARY_MODULES sys mesh fvm dem couple io)
 
 # Installed, every library finds the headers under include/fibreperm (the build tree's
 # src/ and the generated folder are BUILD_INTERFACE only).

@@ -7,8 +7,8 @@
 // run-to-run drift. Not a test.
 //   mpirun -n 1 build/benchmarks/fluid/assembly_bench [-repeat 10] [-cells 100,40,40]
 #include "fvm/StaggeredAssembler.h"
-#include "fvm/LargePages.h"
 #include "fvm/Medium.h"
+#include "sys/LargePages.h"
 #include <algorithm>
 #include <cstdio>
 #include <vector>
@@ -22,8 +22,8 @@ double median(std::vector<double> v) {
 
 int main(int argc, char **argv) {
   PetscInitialize(&argc, &argv, nullptr, "assembly_bench: assembly throughput on bench C's grid\n");
-  fvm::useLargePagesForPetsc(); // as fibreperm does
-  fvm::useLargePagesForHeap(PETSC_COMM_WORLD);
+  sys::useLargePagesForPetsc(); // as fibreperm does
+  sys::useLargePagesForHeap(PETSC_COMM_WORLD);
   {
     PetscInt repeat = 10, cells[3] = {100, 40, 40}, three = 3;
     PetscOptionsGetInt(nullptr, nullptr, "-repeat", &repeat, nullptr);

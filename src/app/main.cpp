@@ -4,8 +4,8 @@
 // effects, refuses any option it did not read, runs, writes DIR/summary.json.
 #include "app/AccuracyPreset.h"
 #include "app/Scene.h"
-#include "fvm/LargePages.h"
 #include "io/RankZeroH5.h"
+#include "sys/LargePages.h"
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -120,8 +120,8 @@ int main(int argc, char **argv) {
     MPI_Finalize();
     return ierr;
   }
-  fvm::useLargePagesForPetsc(); // vectors and Krylov bases on huge pages (fvm/LargePages.h)
-  fvm::useLargePagesForHeap(PETSC_COMM_WORLD); // and the rest of the heap
+  sys::useLargePagesForPetsc(); // vectors and Krylov bases on huge pages (sys/LargePages.h)
+  sys::useLargePagesForHeap(PETSC_COMM_WORLD); // and the rest of the heap
   int rc = 0;
   {
     MPI_Comm comm = PETSC_COMM_WORLD;

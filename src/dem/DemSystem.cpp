@@ -1,4 +1,5 @@
 #include "dem/DemSystem.h"
+#include "sys/ByteCodec.h"
 #include <petsclog.h>
 #include <algorithm>
 #include <cmath>
@@ -32,17 +33,8 @@ const Events &events() {
   return ev;
 }
 
-template <class T> void put(std::vector<char> &b, const T &v) {
-  const size_t n = b.size();
-  b.resize(n + sizeof(T));
-  std::memcpy(b.data() + n, &v, sizeof(T));
-}
-template <class T> T get(const char *&p) {
-  T v;
-  std::memcpy(&v, p, sizeof(T));
-  p += sizeof(T);
-  return v;
-}
+using sys::get;
+using sys::put;
 inline double sgn(double v) { return (v > 0) - (v < 0); }
 } // namespace
 

@@ -1,22 +1,12 @@
 #include "dem/Particles.h"
+#include "sys/ByteCodec.h"
 #include <cstring>
 #include <stdexcept>
 
 namespace dem {
 
-namespace {
-template <class T> void put(std::vector<char> &b, const T &v) {
-  const size_t n = b.size();
-  b.resize(n + sizeof(T));
-  std::memcpy(b.data() + n, &v, sizeof(T));
-}
-template <class T> T get(const char *&p) {
-  T v;
-  std::memcpy(&v, p, sizeof(T));
-  p += sizeof(T);
-  return v;
-}
-} // namespace
+using sys::get;
+using sys::put;
 
 int Particles::addLocal(const ParticleInit &p) {
   if (nghost) throw std::logic_error("Particles::addLocal with ghosts present");

@@ -1,6 +1,6 @@
 #include "fvm/BrinkmanSchur.h"
 #include "fvm/FlowSolver.h"
-#include "fvm/LargePages.h"
+#include "sys/LargePages.h"
 #include <algorithm>
 #include <stdexcept>
 #include <vector>
@@ -190,7 +190,7 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   PetscInt gs[3], gm[3];
   DMDAGetGhostCorners(dm1_, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
   const size_t nghost = (size_t)gm[0] * gm[1] * gm[2];
-  LargePageVector<double> por(nghost), res(nghost), beta(nghost);
+  sys::LargePageVector<double> por(nghost), res(nghost), beta(nghost);
   {
     PetscInt len;
     VecGetLocalSize(mediumLocal, &len);
@@ -223,8 +223,8 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   PetscInt nloc, rstart;
   VecGetLocalSize(diag_, &nloc);
   VecGetOwnershipRange(diag_, &rstart, nullptr);
-  LargePageVector<PetscInt> ia(nloc + 1, 0), ja, jl; // jl: the same columns, ghosted local (structured L)
-  LargePageVector<PetscScalar> va;
+  sys::LargePageVector<PetscInt> ia(nloc + 1, 0), ja, jl; // jl: the same columns, ghosted local (structured L)
+  sys::LargePageVector<PetscScalar> va;
   ja.reserve((size_t)nloc * 7);
   jl.reserve((size_t)nloc * 7);
   va.reserve((size_t)nloc * 7);

@@ -1,7 +1,7 @@
 #include "fvm/FlowSolver.h"
 #include "fvm/DarcyStart.h"
 #include "fvm/SchurUpperJacobi.h"
-#include <petsc/private/petscimpl.h> // PetscObjectStateGet: public in later PETSc, private header in 3.18
+#include "sys/PetscShims.h"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -268,15 +268,12 @@ bool FlowSolver::directSchurApplies() const {
 
 bool FlowSolver::preconditionerCurrent(double dt) const {
   if (!kspReady_ || !A_ || dt != setupDt_) return false;
-  PetscObjectState as;
-  PetscObjectStateGet((PetscObject)A_, &as);
-  return as == setupMatrix_;
+  return sys::objectState((PetscObject)A_) == setupMatrix_;
 }
 
 void FlowSolver::setupKsp(double dt) {
   if (preconditionerCurrent(dt)) return; // nothing changed since the last set-up
-  PetscObjectState as;
-  PetscObjectStateGet((PetscObject)A_, &as);
+  const PetscObjectState as = sys::objectState((PetscObject)A_);
   // Built for this dt and not used yet (prepare, then a steady solve from the Darcy start).
   const bool unused = kspReady_ && lastIts_ < 0 && dt == setupDt_;
   setupMatrix_ = as;
@@ -351,7 +348,7 @@ void FlowSolver::setupKsp(double dt) {
 FlowSolver::Stamp FlowSolver::stampOf(Vec v) {
   Stamp st;
   PetscObjectGetId((PetscObject)v, &st.id);
-  PetscObjectStateGet((PetscObject)v, &st.state);
+  st.state = sys::objectState((PetscObject)v);
   return st;
 }
 

@@ -1,5 +1,5 @@
 #include "fvm/Medium.h"
-#include <petsc/private/petscimpl.h> // PetscObjectStateGet: public in later PETSc, private header in 3.18
+#include "sys/PetscShims.h"
 
 namespace fvm {
 
@@ -24,8 +24,7 @@ void Medium::setClearFluid() {
 }
 
 Vec Medium::ghosted() const {
-  PetscObjectState st;
-  PetscObjectStateGet((PetscObject)global_, &st);
+  const PetscObjectState st = sys::objectState((PetscObject)global_);
   // A Vec's state is per process (a write on one rank bumps only its own), and the
   // refresh is collective: every rank refreshes if any one's part changed.
   int mine = !ghosted_ || st != ghostedFrom_ ? 1 : 0, any = mine;

@@ -12,8 +12,8 @@
 // volume. Wall-normal faces at y=Ly / z=Lz hold a decoupled dummy (value 0).
 // Rows are written so that the Stokes part is symmetric: [A B^T; B 0].
 #include "fvm/FlowProblem.h"
-#include "fvm/LargePages.h"
 #include "mesh/Grid.h"
+#include "sys/LargePages.h"
 #include <petscmat.h>
 #include <vector>
 
@@ -70,16 +70,16 @@ private:
   // fixedVals_[genFixedStart_[g] .. genFixedStart_[g+1]) and genFixedRhs_[g] are its
   // Fixed part at the last refresh (the kernel re-emits its rows' Fixed part instead, so
   // nothing is stored per kernel row).
-  LargePageVector<PetscInt> patternStart_, genFixedStart_;
-  LargePageVector<unsigned char> slot_[2];
-  LargePageVector<PetscInt> genSlotStart_[2];
-  LargePageVector<PetscScalar> fixedVals_, genFixedRhs_;
+  sys::LargePageVector<PetscInt> patternStart_, genFixedStart_;
+  sys::LargePageVector<unsigned char> slot_[2];
+  sys::LargePageVector<PetscInt> genSlotStart_[2];
+  sys::LargePageVector<PetscScalar> fixedVals_, genFixedRhs_;
   PetscInt patternLength(PetscInt off) const;
   // The matrix's own storage (MatCreate*AIJWithArrays; freed after it, with the
   // assembler): CSR of the diagonal block [0] (one rank: all of it, with patternStart_
   // as its row starts) and the rest [1].
-  LargePageVector<PetscInt> matI_[2], matJ_[2];
-  LargePageVector<PetscScalar> matA_[2];
+  sys::LargePageVector<PetscInt> matI_[2], matJ_[2];
+  sys::LargePageVector<PetscScalar> matA_[2];
   PetscInt rowStart_ = 0;
   bool interiorKernel_ = true;
   mutable PetscInt interiorRows_ = 0;

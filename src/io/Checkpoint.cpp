@@ -1,5 +1,6 @@
 #include "io/Checkpoint.h"
 #include "io/RankZeroH5.h"
+#include "sys/Hdf5ErrorsOff.h"
 #include <hdf5.h>
 #include <petscviewerhdf5.h>
 #include <fcntl.h>
@@ -20,21 +21,13 @@ const char *kFormat = "fibreperm-checkpoint-3";
 
 // PETSc errors become return codes (no trace on stderr) and HDF5 keeps its
 // error stack to itself while a checkpoint is read or written; restored on exit.
+// Members in this order: PETSc's handler is pushed first and popped last.
 class QuietErrors {
-public:
-  QuietErrors() {
-    PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietErrors() {
-    H5Eset_auto2(H5E_DEFAULT, func_, data_);
-    PetscPopErrorHandler();
-  }
-
-private:
-  H5E_auto2_t func_ = nullptr;
-  void *data_ = nullptr;
+  struct PetscErrorsReturned {
+    PetscErrorsReturned() { PetscPushErrorHandler(PetscReturnErrorHandler, nullptr); }
+    ~PetscErrorsReturned() { PetscPopErrorHandler(); }
+  } petsc_;
+  sys::Hdf5ErrorsOff hdf5_;
 };
 
 // Order-independent checksum of 8-byte words: the sum over words of a mixed

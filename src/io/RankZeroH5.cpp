@@ -43,10 +43,7 @@ RankZeroH5::RankZeroH5(MPI_Comm comm, const std::string &path, Mode mode) : comm
   MPI_Comm_size(comm, &size_);
   bool ok = true;
   if (rank_ == 0) {
-    H5E_auto2_t f = nullptr;
-    H5Eget_auto2(H5E_DEFAULT, &f, &savedData_);
-    savedFunc_ = reinterpret_cast<void *>(f);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    errorsOff_.emplace();
     errno = 0;
     if (mode == Mode::Append && access(path.c_str(), F_OK) == 0)
       file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -68,8 +65,7 @@ void RankZeroH5::release() {
   if (rank_ != 0) return;
   if (file_ >= 0) H5Fclose((hid_t)file_);
   file_ = -1;
-  if (savedFunc_ || savedData_) H5Eset_auto2(H5E_DEFAULT, reinterpret_cast<H5E_auto2_t>(savedFunc_), savedData_);
-  savedFunc_ = savedData_ = nullptr;
+  errorsOff_.reset();
 }
 
 bool RankZeroH5::note(bool ok) {

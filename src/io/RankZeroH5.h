@@ -8,8 +8,10 @@
 //   per-rank rows      [N] or [N][columns], the ranks' rows in rank order
 // Attributes are scalars (double, int) or fixed-length strings, as
 // PetscViewerHDF5WriteAttribute writes them.
+#include "sys/Hdf5ErrorsOff.h"
 #include <petscdm.h>
 #include <petscvec.h>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -81,7 +83,7 @@ private:
   std::string path_;
   long long file_ = -1; // hid_t on rank 0
   // HDF5's automatic error printing, off while this file is open on rank 0.
-  void *savedFunc_ = nullptr, *savedData_ = nullptr;
+  std::optional<sys::Hdf5ErrorsOff> errorsOff_;
 };
 
 } // namespace io

@@ -1,10 +1,10 @@
-// PETSc's allocations through fvm/LargePages (as fibreperm and the benchmarks run):
+// PETSc's allocations through sys/LargePages (as fibreperm and the benchmarks run):
 // zeroed blocks come from the zone untouched, freed ones are reused cleared, realloc
 // keeps contents, pointers keep PETSc's alignment, blocks from outside the zone free
 // as before; and vectors built and destroyed in a loop, as a coupled run does, come
 // back zero and reuse freed blocks instead of carving new ones.
 #include "../common/Checker.h"
-#include "fvm/LargePages.h"
+#include "sys/LargePages.h"
 #include <cstdint>
 #include <cstring>
 #include <petscvec.h>
@@ -23,11 +23,11 @@ bool allZero(const double *a, size_t n) {
 
 int main(int argc, char **argv) {
   PetscInitialize(&argc, &argv, nullptr, nullptr);
-  fvm::useLargePagesForPetsc();
-  fvm::useLargePagesForHeap(PETSC_COMM_WORLD);
+  sys::useLargePagesForPetsc();
+  sys::useLargePagesForHeap(PETSC_COMM_WORLD);
   Checker ck;
   {
-    const bool zone = fvm::zeroedZoneReserved();
+    const bool zone = sys::zeroedZoneReserved();
     say("zeroed zone %s\n", zone ? "reserved" : "not reserved (strict overcommit or no glibc): the heap serves all");
     const size_t n = 300000; // 2.4 MB: a zone block
     double *a = nullptr, *b = nullptr;
@@ -35,13 +35,13 @@ int main(int argc, char **argv) {
     ck.check(allZero(a, n), "a fresh zeroed block is zero (%g, %g)", 1, 1);
     ck.check(reinterpret_cast<std::uintptr_t>(a) % PETSC_MEMALIGN == 0, "aligned to PETSC_MEMALIGN (%g, %g)",
              (double)(reinterpret_cast<std::uintptr_t>(a) % 64), PETSC_MEMALIGN);
-    const size_t carved = fvm::zeroedZoneCarved();
+    const size_t carved = sys::zeroedZoneCarved();
     if (zone) ck.above("zone bytes carved after one zeroed block", (double)carved, (double)(n * sizeof(double)));
     for (size_t i = 0; i < n; ++i) a[i] = 1.0 + i;
     PetscFree(a);
     PetscCalloc1(n, &b); // the block just freed, dirty: must come back cleared
     ck.check(allZero(b, n), "a reused zeroed block is zero again (%g, %g)", 1, 1);
-    if (zone) ck.equal("no new zone bytes for a reused block", (double)fvm::zeroedZoneCarved(), (double)carved);
+    if (zone) ck.equal("no new zone bytes for a reused block", (double)sys::zeroedZoneCarved(), (double)carved);
     for (size_t i = 0; i < n; ++i) b[i] = 2.0 * i;
     PetscRealloc(2 * n * sizeof(double), &b);
     bool kept = true;
@@ -68,10 +68,10 @@ int main(int argc, char **argv) {
         VecSet(v[k], 1.0 + round);
       }
       for (Vec &x : v) VecDestroy(&x);
-      if (round == 0) afterFirst = fvm::zeroedZoneCarved();
+      if (round == 0) afterFirst = sys::zeroedZoneCarved();
     }
     ck.check(zero, "every new vector is zero, 20 rounds of 6 (%g, %g)", 1, 1);
-    if (zone) ck.equal("zone bytes carved after round 1 and after round 20", (double)fvm::zeroedZoneCarved(), (double)afterFirst);
+    if (zone) ck.equal("zone bytes carved after round 1 and after round 20", (double)sys::zeroedZoneCarved(), (double)afterFirst);
   }
   const int rc = ck.finish();
   PetscFinalize();

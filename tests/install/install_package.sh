@@ -46,18 +46,18 @@ for f in bin/fibreperm share/fibreperm/input/permeability.opts share/doc/fibrepe
 done
 [ -x "$prefix/bin/fibreperm" ] || fail "$prefix/bin/fibreperm is not executable"
 [ -d "$prefix/share/doc/fibreperm" ] || fail "$prefix/share/doc/fibreperm is not a directory"
-for m in mesh fvm dem couple io; do
+for m in sys mesh fvm dem couple io; do
   [ -f "$prefix/lib/libfibreperm_$m.a" ] || fail "$prefix/lib/libfibreperm_$m.a was not installed"
 done
 for f in "$src"/input/*.opts; do
   [ -f "$prefix/share/fibreperm/input/$(basename "$f")" ] || fail "input/$(basename "$f") was not installed"
 done
-# Every public header of the five libraries, at its source-tree path under include/fibreperm.
-want=$(cd "$src/src" && find mesh fvm dem couple io -name '*.h' | sort)
+# Every public header of the six libraries, at its source-tree path under include/fibreperm.
+want=$(cd "$src/src" && find sys mesh fvm dem couple io -name '*.h' | sort)
 have=$(cd "$prefix/include/fibreperm" && find . -name '*.h' ! -name DragClosureStyles.h | sed 's|^\./||' | sort)
 if [ "$want" != "$have" ]; then
   diff <(echo "$want") <(echo "$have") >&2 || true
-  fail "installed headers differ from src/{mesh,fvm,dem,couple,io}/**/*.h (< source, > installed)"
+  fail "installed headers differ from src/{sys,mesh,fvm,dem,couple,io}/**/*.h (< source, > installed)"
 fi
 # The package must not point back into the source or build tree.
 if grep -l -F -e "$src" -e "$build" "$prefix"/lib/cmake/fibreperm/*.cmake >&2; then

@@ -1,4 +1,4 @@
-#include "fvm/LargePages.h"
+#include "sys/LargePages.h"
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -18,7 +18,7 @@ extern "C" PetscErrorCode PetscMallocAlign(size_t, PetscBool, int, const char[],
 extern "C" PetscErrorCode PetscFreeAlign(void *, int, const char[], const char[]);
 extern "C" PetscErrorCode PetscReallocAlign(size_t, int, const char[], const char[], void **);
 
-namespace fvm {
+namespace sys {
 namespace {
 std::size_t alignedThreshold = kHugePage; // raised by useLargePagesForHeap
 
@@ -164,4 +164,4 @@ void useLargePagesForHeap(MPI_Comm comm) {
 #endif
 }
 
-} // namespace fvm
+} // namespace sys

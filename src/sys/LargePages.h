@@ -15,7 +15,7 @@
 #include <sys/mman.h>
 #include <vector>
 
-namespace fvm {
+namespace sys {
 
 constexpr std::size_t kHugePage = std::size_t(2) << 20;
 
@@ -76,4 +76,4 @@ template <class T> struct LargePageAllocator {
 
 template <class T> using LargePageVector = std::vector<T, LargePageAllocator<T>>;
 
-} // namespace fvm
+} // namespace sys
