@@ -28,14 +28,12 @@ bool BrinkmanSchur::anyPeriodic() const {
 }
 
 // The inner solve's PC: the user's -pressure_pc_type, else hypre PFMG (structured
-// multigrid: on bench C a third of BoomerAMG's set-up and half its cycle) where L's
-// coefficient is smooth enough for it, else BoomerAMG. PFMG's point smoothers and
-// Galerkin semi-coarsening lose to AMG at coefficient jumps (a 100x40x40 Laplacian with
-// a checkered coefficient: 10/13/25-29 CG iterations at contrasts 1/10/100 against
-// BoomerAMG's 11-12), and PETSc 3.18's structured matrix has no periodic sides. In
-// convection-dominated flow (velocity block AMG) it took 40 % more outer iterations
-// than BoomerAMG on the same uniform L (a 50x20x20 box at U = 0.5 and 1 m/s: 182 vs 130,
-// 222 vs 161), so the solver allows it only with the Jacobi velocity block.
+// multigrid, cheaper to set up and apply than BoomerAMG) where L's coefficient is
+// smooth enough for it, else BoomerAMG. PFMG's point smoothers and Galerkin
+// semi-coarsening lose to AMG at coefficient jumps, PETSc 3.18's structured matrix has
+// no periodic sides, and in convection-dominated flow it needs more outer iterations,
+// so the solver allows it only with the Jacobi velocity block (docs/fluid.md, "Solver
+// choices").
 void BrinkmanSchur::chooseInnerPreconditioner(double contrast) {
   contrast_ = contrast;
   char type[64] = "";
@@ -207,8 +205,7 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   }
   // Where the Oseen reaction is under kOseenNegligible of every face coefficient, L is
   // spectrally that close to the operator without it; leaving it out then makes L the
-  // Darcy operator, which the Darcy start shares (bench C: 0.7 %, 8 outer iterations
-  // either way, one L and PFMG set-up fewer).
+  // Darcy operator, which the Darcy start shares: one L and PFMG set-up fewer.
   oseenShare_ = measureOseenShare(por.data(), res.data(), dt);
   builtRate_ = oseenShare_ < kOseenNegligible ? 0.0 : convRate_;
   builtDt_ = dt;

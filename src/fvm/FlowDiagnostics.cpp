@@ -26,7 +26,7 @@ double inletPressure(const std::vector<double> &m) {
 namespace {
 // Ghosted access to the state and the medium with the operator's indexing and clamping
 // (mesh::GhostedCells; the medium's DMDA has the grid's layout). Flat arrays: the 4-d
-// pointer arrays cost three dependent loads per value and 1.4 MB each to set up.
+// pointer arrays cost three dependent loads per value and an allocation each to set up.
 struct View : mesh::GhostedCells {
   const mesh::Grid &g;
   Vec sl = nullptr, ml = nullptr;

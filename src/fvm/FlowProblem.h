@@ -25,9 +25,9 @@ struct FlowBoundary {
 // Weight of a cell's continuity row: the momentum diagonal there (exchange, viscous
 // and, in a time step, rho n/dt) times the smallest cell size, so that a relative mass
 // defect and a relative momentum defect count alike in every residual norm. Unscaled,
-// bench C's continuity rows carried 1/400 of the momentum rows' weight: an inexact
-// solve left 3e-4 relative mass defects, which the next Picard linearisation turned
-// back into momentum residual. The assembler and the Schur preconditioner both use it.
+// the continuity rows carry far less weight than the momentum rows: an inexact solve
+// leaves mass defects, which the next Picard linearisation turns back into momentum
+// residual. The assembler and the Schur preconditioner both use it.
 inline double continuityScale(const FluidProperties &f, const double h[3], double n, double beta, double dt) {
   const double hmin = std::min(h[0], std::min(h[1], h[2]));
   double diag = beta + f.viscosity * n * (2 / (h[0] * h[0]) + 2 / (h[1] * h[1]) + 2 / (h[2] * h[2]));

@@ -48,9 +48,9 @@ void OptionDefaults::clear() {
 }
 
 // 3D-tuned BoomerAMG (HMIS coarsening, ext+i interpolation, aggressive first
-// level): about 3x cheaper per cycle than hypre's 2D-oriented defaults here. The
-// pressure (Laplacian-like) block also gets Chebyshev smoothing: bench C's 32 cycles
-// 0.85 -> 0.72 s, the same iteration counts (+-4 %) on the slabs up to 128x64x64.
+// level): hypre's defaults are tuned for 2D and cost more per cycle in 3D. The
+// pressure (Laplacian-like) block also gets Chebyshev smoothing, cheaper per cycle at
+// the same iteration counts (docs/fluid.md, "Solver choices").
 void OptionDefaults::setHypre(const std::string &prefix, const std::string &defaultType) {
   const char *kv[][2] = {{"strong_threshold", "0.5"}, {"coarsen_type", "HMIS"}, {"interp_type", "ext+i"},
                          {"P_max", "4"}, {"agg_nl", "1"}};
@@ -90,8 +90,8 @@ FlowSolver::~FlowSolver() {
 void FlowSolver::configureKsp() {
   // With the default inner solves (preonly: one AMG cycle, Jacobi, one Schur
   // application) the preconditioner is a fixed linear operator, so right-preconditioned
-  // GMRES suffices and stores half of FGMRES's vectors (bench C: 0.3-0.4 s of first-touch
-  // page faults and orthogonalisation). An inner Krylov method makes it vary: FGMRES.
+  // GMRES suffices and stores half of FGMRES's vectors. An inner Krylov method makes it
+  // vary: FGMRES.
   const bool variable = optionString("-velocity_ksp_type", "preonly") != "preonly" ||
                         optionString("-pressure_ksp_type", "preonly") != "preonly";
   // Defaults only for the methods that read them: a user's -flow_ksp_type bcgs or
@@ -162,7 +162,7 @@ double FlowSolver::cflStep(double dtMax) const {
 }
 
 // Read straight from the AIJ arrays where A is AIJ: MatGetRow merges an MPIAIJ row's
-// two blocks and copies it, 14-16 ms on bench C's 480,000 velocity rows.
+// two blocks and copies it.
 double FlowSolver::velocityOffDiagonalRatio() const {
   struct Csr {
     Mat m = nullptr;
@@ -223,8 +223,8 @@ double FlowSolver::velocityOffDiagonalRatio() const {
   return all;
 }
 
-// Where the exchange term dominates every velocity row (bench C: off-diagonal sum
-// 0.21 of the diagonal), point Jacobi is a spectrally equivalent velocity
+// Where the exchange term dominates every velocity row, point Jacobi is a spectrally
+// equivalent velocity
 // preconditioner at a fraction of AMG's set-up and cycle cost; anywhere clear fluid
 // or a wall layer makes the viscous part matter, AMG is needed.
 // Chosen per solver, not written to the options database, so a second solver in the
@@ -291,13 +291,12 @@ void FlowSolver::setupKsp(double dt) {
   if (schur_ && outerPc_ == "fieldsplit") {
     PetscLogEventBegin(events().schur, 0, 0, 0, 0);
     // PFMG for L only with the Jacobi velocity block (exchange-dominated flow), where it
-    // was measured to pay; with convection-dominated flow it took 40 % more outer
-    // iterations than BoomerAMG (BrinkmanSchur::chooseInnerPreconditioner).
+    // pays (BrinkmanSchur::chooseInnerPreconditioner).
     if (!kspReady_) schur_->allowStructured(velocityPc_ == "jacobi");
     const bool conv = asm_.fluid().convection && asm_.fluid().density > 0;
     // The Oseen term of the state the operator was linearised about (the plug flow
     // when a steady solve starts from rest: x = 0 would drop it and leave the
-    // preconditioner without convection, 234 -> 417 iterations on the 32^3 slab).
+    // preconditioner without convection, which costs iterations).
     const double rate = linearisedRate_ >= 0 ? linearisedRate_ : oseenRate(x_);
     schur_->setConvectionRate(conv ? set_.schurConvectionWeight * rate : 0.0);
     schur_->update(medLocal_, dt);
@@ -387,8 +386,8 @@ void FlowSolver::assemble(Medium &medium, double dt) {
 }
 
 // Linearising convection about rest drops the momentum the inlet brings in, and the
-// first Picard step then only reaches the Stokes solution (bench C: residual 0.2
-// after it). Linearising about the inlet's plug flow, u = U_inlet(y, z) / n_face,
+// first Picard step then only reaches the Stokes solution. Linearising about the
+// inlet's plug flow, u = U_inlet(y, z) / n_face,
 // keeps it; the solve itself still starts from rest.
 void FlowSolver::plugFlow(Vec plug, Vec plugLocal) const {
   PetscScalar ****u;
@@ -451,8 +450,8 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
       rep.darcyStartFailed = !d.converged;
       // The first solve keeps the assembly prepare() made at rest (convection linearised
       // about the inlet's plug flow) and its preconditioner, with the Darcy state as its
-      // initial guess: linearising about that instead would cost an assembly (bench C:
-      // 45 ms) for a step the Picard iteration corrects anyway.
+      // initial guess: linearising about that instead would cost an assembly for a step
+      // the Picard iteration corrects anyway.
       if (prepared && d.converged) assembledState_ = stampOf(x_);
     }
   }
@@ -475,9 +474,8 @@ SolveReport FlowSolver::solve(Medium &medium, double dt) {
     if (it > 0 && res < set_.picardRtol) {
       // Polish with one tight linear solve on the converged operator, so mass
       // conservation (div n U = q) holds to the linear tolerance, not the Picard one:
-      // ||r|| <= linear_rtol ||b||. (Relative to the polish's own first residual, the
-      // target lay below round-off: bench C spent 10 of its 22 polish iterations
-      // under the true residual's floor.) The weighted continuity rows make ||b|| a
+      // ||r|| <= linear_rtol ||b|| (relative to the polish's own first residual the
+      // target would lie below round-off). The weighted continuity rows make ||b|| a
       // fair scale for the mass defect too.
       KSPSetTolerances(ksp_, set_.linearRtol, set_.linearRtol * bnorm, PETSC_DEFAULT, set_.linearMaxIt);
       if (!linearSolve(rep)) return rep;

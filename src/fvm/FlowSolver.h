@@ -108,7 +108,7 @@ public:
   // |u_c| pi / sqrt(L_c h_c). The convection symbol rho |u| |k| lies between the
   // lowest (pi/L) and highest (pi/h) resolved wavenumbers; a reaction matches it at
   // their geometric mean, which balances both ends of the spectrum (|u|/h alone
-  // over-weights it by sqrt(N)/pi: convective slab at 128x64x64, 190 -> 115 iterations).
+  // over-weights it by sqrt(N)/pi).
   double oseenRate(Vec state) const;
 
   Vec state() const { return x_; } // [u v w p] on the staggered DMDA

@@ -101,7 +101,7 @@ PetscErrorCode SchurUpperJacobi::findPressureEntries() {
         }
     }
     // Counted first, so the arrays are allocated once at their size (growing them by
-    // doubling touched and copied twice the memory: 480,000 entries a rank on bench C).
+    // doubling touches and copies twice the memory).
     PetscInt count = 0;
     for (PetscInt i = 0; i < nrows; ++i)
       if (i % 4 != kPressure)

@@ -4,8 +4,8 @@
 //   y_p = S^-1 r_p   (the Brinkman Schur preconditioner),
 //   y_u = D^-1 (r_u - B^T y_p)   (D: the velocity diagonal of the matrix).
 // It is the operator PCFIELDSPLIT applies (Schur, upper factorisation, velocity block
-// preonly + Jacobi) without extracting the sub-matrices (bench C: 0.2 s of
-// MatCreateSubMatrices and about 110 MB of copies per preconditioner set-up). B^T y_p
+// preonly + Jacobi) without extracting the sub-matrices (MatCreateSubMatrices and its
+// copies at every preconditioner set-up). B^T y_p
 // is the velocity part of the full matrix times [0; y_p], read straight from the
 // pressure entries of the velocity rows (on several ranks with the ghost pressures
 // gathered first) and fused with the Jacobi step: one pass instead of a MatMult and
@@ -35,7 +35,7 @@ private:
   // Fixed operator, so Picard steps do not change it; the field split also keeps its
   // sub-matrices from set-up) and cell[] the pressure each multiplies (owned: local
   // cell; off-rank: slot in ghostP_). Packed, so an application reads 12 bytes per
-  // entry instead of walking A's whole value array (bench C: 44 MB per application).
+  // entry instead of walking A's whole value array.
   struct Entries {
     std::vector<PetscInt> start, cell;
     std::vector<PetscScalar> coef;

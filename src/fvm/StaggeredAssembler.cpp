@@ -269,8 +269,8 @@ struct InteriorTemplate {
 // mult, a known (wall-normal) face drops its column, and the row keeps the template's
 // other slots (still in global order).
 // Momentum rows always get their Fixed part too (recomputing it costs about what
-// reading it back would, and leaves 9 stored values per row unallocated: 37 MB on
-// bench C); the continuity row, which has no Variable part, only when refresh.
+// reading it back would, and leaves 9 stored values per row unallocated); the
+// continuity row, which has no Variable part, only when refresh.
 // The diagonal collects its Fixed and Variable terms in scalars, in emission order;
 // every other column gets at most one of each.
 template <bool Sides>
@@ -570,7 +570,7 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
   // The diagonal block's arrays are reserved beyond their largest rows (15 columns), so
   // they grow without copies; the general emitter's rows (slots, Fixed values) and the
   // off-rank block are a few per cent of the rows and grow as needed: each reserve
-  // touches the 2 MiB huge page its block starts in (bench C: 10 MB of 78 fewer).
+  // touches the 2 MiB huge page its block starts in.
   matJ_[0].reserve((size_t)nloc * 15);
   matA_[0].reserve((size_t)nloc * 15);
   if (split)

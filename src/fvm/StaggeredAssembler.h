@@ -30,8 +30,7 @@ class StaggeredAssembler {
 public:
   // interiorKernel: the rows of cells away from the inlet, the outlet, periodic wraps
   // and rank edges (slip and wall sides included) come from a kernel on direct offsets
-  // (bench C: 96.8 % of the rows on one rank; a Picard re-assembly, best of 20,
-  // 0.175 -> 0.036 s);
+  // (most rows; docs/fluid.md, "Solver choices");
   // false: every row from the general emitter.
   // Both give the same values bit for bit (test fvm_interior_kernel).
   StaggeredAssembler(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc,

@@ -1,9 +1,9 @@
 #pragma once
 // Memory in transparent huge pages where the kernel allows it (THP "madvise" or
-// "always"): first touch then costs one fault per 2 MiB instead of one per 4 KiB. On
-// the benchmark VM a 4 KiB fault costs about 12 us (3 ms per MB touched), and bench C
-// touches about 400 MB; clearing fresh memory is the rest of the cost, so what is
-// touched is kept packed. Elsewhere it is harmless: with THP off the advice is ignored.
+// "always"): first touch then costs one fault per 2 MiB instead of one per 4 KiB (on a
+// VM a 4 KiB fault is expensive, docs/fluid.md, "Solver choices"); clearing fresh
+// memory is the rest of the cost, so what is touched is kept packed. Elsewhere it is
+// harmless: with THP off the advice is ignored.
 // Two layers: the heap itself (useLargePagesForHeap), and big blocks 2 MiB aligned and
 // advised on their own (allocateHugeAligned, above hugeAlignedThreshold()). Users of
 // the second: LargePageVector for the assembler's arrays and the Brinkman Schur
@@ -34,8 +34,8 @@ inline void *allocateHugeAligned(std::size_t bytes) {
 void useLargePagesForPetsc();
 
 // Everything else (hypre's multigrid, PETSc's index sets and small work arrays, the
-// code's own vectors) comes from glibc malloc's heap in 4 KiB pages: about 20,000
-// first-touch faults on bench C. This grows that heap once by a reserve of address
+// code's own vectors) comes from glibc malloc's heap in 4 KiB pages, a first-touch fault
+// each. This grows that heap once by a reserve of address
 // space (half the node's physical memory over its ranks, at most 8 GiB; nothing is
 // touched, so nothing becomes resident) and advises it MADV_HUGEPAGE, so what malloc
 // carves from it later comes in 2 MiB pages. It also turns off trimming, so memory
@@ -54,8 +54,8 @@ std::size_t zeroedZoneCarved();
 
 // Smallest block given its own 2 MiB-aligned, advised allocation: 2 MiB, and 32 MiB
 // once useLargePagesForHeap has advised the heap (below that, glibc then serves blocks
-// from huge pages already, packed: no rounding up to 2 MiB, which cost about 0.9 MB of
-// touched memory per 5 MB vector on bench C).
+// from huge pages already, packed: no rounding up to 2 MiB, which touches memory no
+// vector uses).
 std::size_t hugeAlignedThreshold();
 
 template <class T> struct LargePageAllocator {
