@@ -1,7 +1,7 @@
 #pragma once
 // The assertion tool of the compiled tests: PASS/FAIL lines printed by rank 0,
 // outcomes agreed by all ranks (so every rank exits with the same code), and a
-// rank-0 printf. Shared by the fluid, DEM-free coupling and other test programs.
+// rank-0 printf. Shared by the fluid, DEM, coupling and app test programs.
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -41,11 +41,22 @@ struct Checker {
     std::snprintf(buf, sizeof buf, "%s: %%.6g == %%.6g", what);
     check(measured == expected, buf, measured, expected);
   }
+  // A check made by one rank alone (a comparison it computed by itself, e.g. against
+  // a serial run on rank 0): printed by that rank, agreed by finish().
+  void local(bool ok, const char *fmt, double measured, double limit) {
+    std::printf("%s  ", ok ? "PASS" : "FAIL");
+    std::printf(fmt, measured, limit);
+    std::printf("\n");
+    std::fflush(stdout);
+    if (!ok) ++failures;
+  }
+  // Collective: every rank returns the same code (1 if any rank saw a failure).
   int finish() const {
-    int rank;
+    int rank, all = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    if (!rank) std::printf("%s (%d failure%s)\n", failures ? "FAILED" : "OK", failures, failures == 1 ? "" : "s");
-    return failures ? 1 : 0;
+    MPI_Allreduce(&failures, &all, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
+    if (!rank) std::printf("%s (%d failure%s)\n", all ? "FAILED" : "OK", all, all == 1 ? "" : "s");
+    return all ? 1 : 0;
   }
 };
 
