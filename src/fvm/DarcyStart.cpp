@@ -1,5 +1,6 @@
 #include "fvm/DarcyStart.h"
 #include "fvm/Medium.h"
+#include "fvm/Slots.h"
 #include "mesh/GhostedCells.h"
 #include <vector>
 
@@ -119,7 +120,7 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
       VecGetLocalSize(p, &np);
       VecGetArray(state, &x);
       VecGetArrayRead(p, &pv);
-      for (PetscInt c = 0; c < np; ++c) x[4 * c + 3] = pv[c];
+      for (PetscInt c = 0; c < np; ++c) x[slotIndex(c, kSlotP)] = pv[c];
       VecRestoreArrayRead(p, &pv);
       VecRestoreArray(state, &x);
     }
@@ -135,18 +136,18 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
       for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
         for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i, ++cell) {
           const PetscInt c3[3] = {i, j, k}, lc = G.cellLocal(c3);
-          const double pc = xl[lc * 4 + 3];
+          const double pc = xl[slotIndex(lc, kSlotP)];
           for (int c = 0; c < 3; ++c) {
             double u = 0.0;
             if (c3[c] + 1 < G.N[c] || G.per[c]) {
               PetscInt q[3] = {i, j, k};
               ++q[c]; // periodic: the ghosted layout wraps
               const PetscInt lq = G.cellLocal(q);
-              u = -w(lc, lq) * (xl[lq * 4 + 3] - pc) / h[c] / (0.5 * (n(lc) + n(lq)));
+              u = -w(lc, lq) * (xl[slotIndex(lq, kSlotP)] - pc) / h[c] / (0.5 * (n(lc) + n(lq)));
             } else if (c == 0) {
               u = w(lc, lc) * (pc - bc.outletPressure) / (0.5 * h[0]) / n(lc);
             }
-            x[4 * cell + c] = u;
+            x[slotIndex(cell, c)] = u;
           }
         }
     VecRestoreArray(state, &x);

@@ -1,4 +1,5 @@
 #include "fvm/FlowDiagnostics.h"
+#include "fvm/Slots.h"
 #include "mesh/GhostedCells.h"
 #include <cmath>
 
@@ -44,7 +45,7 @@ struct View : mesh::GhostedCells {
     DMRestoreLocalVector(g.dm(), &sl);
   }
   // Unknown d (0-2 face velocities, 3 pressure) of cell (i,j,k), which may be a ghost.
-  double u(int d, PetscInt i, PetscInt j, PetscInt k) const { return x[cellLocal(i, j, k) * 4 + d]; }
+  double u(int d, PetscInt i, PetscInt j, PetscInt k) const { return x[slotIndex(cellLocal(i, j, k), d)]; }
   double medium(int comp, PetscInt i, PetscInt j, PetscInt k) const {
     return m[cellLocal(i, j, k) * kMediumDof + comp];
   }
@@ -80,11 +81,11 @@ double maxDivergence(const StaggeredAssembler &asmb, const mesh::Grid &grid, con
           // Away from every side no face is known and no neighbour is clamped: faceFlux's
           // arithmetic on direct offsets (same operations, same order).
           const PetscInt lc = v.cellLocal(i, j, k);
-          const PetscScalar *n = v.m + lc * kMediumDof + kN, *x = v.x + lc * 4;
+          const PetscScalar *n = v.m + lc * kMediumDof + kN, *x = v.x + slotIndex(lc, kSlotU);
           const double n0 = n[0];
-          div = (0.5 * (n0 + n[sx]) * x[0] - 0.5 * (n[-sx] + n0) * x[-4]) / h[0] +
-                (0.5 * (n0 + n[sy]) * x[1] - 0.5 * (n[-sy] + n0) * x[1 - 4 * v.gm[0]]) / h[1] +
-                (0.5 * (n0 + n[sz]) * x[2] - 0.5 * (n[-sz] + n0) * x[2 - 4 * v.gm[0] * v.gm[1]]) / h[2];
+          div = (0.5 * (n0 + n[sx]) * x[kSlotU] - 0.5 * (n[-sx] + n0) * x[kSlotU - kSlots]) / h[0] +
+                (0.5 * (n0 + n[sy]) * x[kSlotV] - 0.5 * (n[-sy] + n0) * x[kSlotV - kSlots * v.gm[0]]) / h[1] +
+                (0.5 * (n0 + n[sz]) * x[kSlotW] - 0.5 * (n[-sz] + n0) * x[kSlotW - kSlots * v.gm[0] * v.gm[1]]) / h[2];
         } else {
           div = (v.faceFlux(asmb, 0, i, j, k) - v.faceFlux(asmb, 0, i - 1, j, k)) / h[0] +
                 (v.faceFlux(asmb, 1, i, j, k) - v.faceFlux(asmb, 1, i, j - 1, k)) / h[1] +

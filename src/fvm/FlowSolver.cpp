@@ -1,6 +1,7 @@
 #include "fvm/FlowSolver.h"
 #include "fvm/DarcyStart.h"
 #include "fvm/SchurUpperJacobi.h"
+#include "fvm/Slots.h"
 #include "sys/PetscShims.h"
 #include <algorithm>
 #include <cmath>
@@ -184,7 +185,7 @@ double FlowSolver::velocityOffDiagonalRatio() const {
     }
   PetscInt rstart;
   MatGetOwnershipRange(A_, &rstart, nullptr);
-  auto velocity = [](PetscInt col) { return col % 4 != 3; }; // not a pressure column
+  auto velocity = [](PetscInt col) { return !isPressure(col); };
   const PetscInt *rows;
   PetscInt n;
   ISGetLocalSize(asm_.velocityRows(), &n);

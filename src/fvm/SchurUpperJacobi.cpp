@@ -1,9 +1,9 @@
 #include "fvm/SchurUpperJacobi.h"
+#include "fvm/Slots.h"
 
 namespace fvm {
 
 namespace {
-constexpr PetscInt kPressure = 3; // unknowns are interleaved [u v w p] per cell
 }
 
 SchurUpperJacobi::SchurUpperJacobi(Mat A, BrinkmanSchur &schur) : A_(A), schur_(schur) {
@@ -12,7 +12,7 @@ SchurUpperJacobi::SchurUpperJacobi(Mat A, BrinkmanSchur &schur) : A_(A), schur_(
   VecGetLocalSize(invDiag_, &n);
   MPI_Comm comm;
   PetscObjectGetComm((PetscObject)A_, &comm);
-  VecCreateMPI(comm, n / 4, PETSC_DETERMINE, &rp_);
+  VecCreateMPI(comm, cellOf(n), PETSC_DETERMINE, &rp_);
   VecDuplicate(rp_, &yp_);
 }
 
@@ -43,7 +43,7 @@ static PetscErrorCode gatherPressure(Vec from, Vec to) {
   PetscCall(VecGetLocalSize(to, &n));
   PetscCall(VecGetArrayRead(from, &src)); // PCApply's input is read-locked
   PetscCall(VecGetArrayWrite(to, &dst));
-  for (PetscInt i = 0; i < n; ++i) dst[i] = src[4 * i + kPressure];
+  for (PetscInt i = 0; i < n; ++i) dst[i] = src[slotIndex(i, kSlotP)];
   PetscCall(VecRestoreArrayWrite(to, &dst));
   PetscCall(VecRestoreArrayRead(from, &src));
   PetscFunctionReturn(0);
@@ -59,7 +59,7 @@ PetscErrorCode SchurUpperJacobi::setUp(PC pc) {
   PetscInt n;
   PetscCall(VecGetLocalSize(self->invDiag_, &n));
   PetscCall(VecGetArray(self->invDiag_, &d));
-  for (PetscInt i = 0; i < n; ++i) d[i] = i % 4 == kPressure ? 0.0 : 1.0 / d[i]; // continuity rows: zero diagonal
+  for (PetscInt i = 0; i < n; ++i) d[i] = isPressure(i) ? 0.0 : 1.0 / d[i]; // continuity rows: zero diagonal
   PetscCall(VecRestoreArray(self->invDiag_, &d));
   PetscCall(self->findPressureEntries());
   PetscFunctionReturn(0);
@@ -95,25 +95,25 @@ PetscErrorCode SchurUpperJacobi::findPressureEntries() {
       PetscCall(MatGetLocalSize(blocks[1], nullptr, &ncols));
       ghostOf.assign(ncols, -1);
       for (PetscInt c = 0; c < ncols; ++c)
-        if (garray[c] % 4 == kPressure) {
+        if (isPressure(garray[c])) {
           ghostOf[c] = (PetscInt)ghostGlobal.size();
-          ghostGlobal.push_back(garray[c] / 4);
+          ghostGlobal.push_back(cellOf(garray[c]));
         }
     }
     // Counted first, so the arrays are allocated once at their size (growing them by
     // doubling touches and copies twice the memory).
     PetscInt count = 0;
     for (PetscInt i = 0; i < nrows; ++i)
-      if (i % 4 != kPressure)
-        for (PetscInt e = ia[i]; e < ia[i + 1]; ++e) count += b == 0 ? ja[e] % 4 == kPressure : ghostOf[ja[e]] >= 0;
+      if (!isPressure(i))
+        for (PetscInt e = ia[i]; e < ia[i + 1]; ++e) count += b == 0 ? isPressure(ja[e]) : ghostOf[ja[e]] >= 0;
     E.start.reserve(nrows + 1);
     E.cell.reserve(count);
     E.coef.reserve(count);
-    // Owned block: local columns, and a rank's range starts at a cell, so column % 4 is the component.
+    // Owned block: local columns, and a rank's range starts at a cell, so slotOf(column) is the component.
     for (PetscInt i = 0; i < nrows; ++i) {
-      if (i % 4 != kPressure)
+      if (!isPressure(i))
         for (PetscInt e = ia[i]; e < ia[i + 1]; ++e) {
-          const PetscInt slot = b == 0 ? (ja[e] % 4 == kPressure ? ja[e] / 4 : -1) : ghostOf[ja[e]];
+          const PetscInt slot = b == 0 ? (isPressure(ja[e]) ? cellOf(ja[e]) : -1) : ghostOf[ja[e]];
           if (slot < 0) continue;
           E.coef.push_back(a[e]);
           E.cell.push_back(slot);
@@ -155,8 +155,8 @@ PetscErrorCode SchurUpperJacobi::applyVelocity(Vec r, Vec y) {
   PetscCall(VecGetArrayWrite(y, &yv));
   const int nb = toGhost_ ? 2 : 1;
   for (PetscInt i = 0; i < n; ++i) {
-    if (i % 4 == kPressure) {
-      yv[i] = pv[0][i / 4];
+    if (isPressure(i)) {
+      yv[i] = pv[0][cellOf(i)];
       continue;
     }
     PetscScalar bt = 0.0;

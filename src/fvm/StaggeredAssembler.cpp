@@ -1,6 +1,7 @@
 #include "fvm/StaggeredAssembler.h"
 #include "mesh/GhostedCells.h"
 #include "fvm/Medium.h"
+#include "fvm/Slots.h"
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -129,11 +130,11 @@ struct Stencil : mesh::GhostedCells {
     }
     PetscInt cell[3] = {p[0], p[1], p[2]};
     cell[c] = f - 1; // face f is stored in the cell below it (periodic: -1 is a ghost of N-1)
-    a.col = cellLocal(cell) * 4 + c;
+    a.col = slotIndex(cellLocal(cell), c);
     a.mult = mult;
     return a;
   }
-  PetscInt pressureCol(const PetscInt c[3]) const { return cellLocal(c) * 4 + 3; }
+  PetscInt pressureCol(const PetscInt c[3]) const { return slotIndex(cellLocal(c), kSlotP); }
   double value(const PetscScalar *x, const Affine &a) const {
     return (x && a.col >= 0 ? a.mult * x[a.col] : 0.0) + a.cst;
   }
@@ -226,7 +227,7 @@ struct DenseRow {
 // couples u_c at the cell and its six neighbours and p at the cell and its +c
 // neighbour; continuity row couples the six faces and the diagonal.
 struct InteriorTemplate {
-  PetscInt velOff[3][9]; // column - 4 * cell, sorted
+  PetscInt velOff[3][9]; // column - slotIndex(cell, 0), sorted
   int self[3], minus[3][3], plus[3][3], pLo[3], pHi[3];
   PetscInt conOff[7];
   int lo[3], hi[3], diag;
@@ -237,16 +238,16 @@ struct InteriorTemplate {
       std::vector<std::pair<PetscInt, int *>> e;
       e.push_back({c, &self[c]});
       for (int d = 0; d < 3; ++d) {
-        e.push_back({-4 * stride[d] + c, &minus[c][d]});
-        e.push_back({4 * stride[d] + c, &plus[c][d]});
+        e.push_back({slotIndex(-stride[d], c), &minus[c][d]});
+        e.push_back({slotIndex(stride[d], c), &plus[c][d]});
       }
       e.push_back({3, &pLo[c]});
-      e.push_back({4 * stride[c] + 3, &pHi[c]});
+      e.push_back({slotIndex(stride[c], kSlotP), &pHi[c]});
       sortInto(e, velOff[c]);
     }
     std::vector<std::pair<PetscInt, int *>> e;
     for (int d = 0; d < 3; ++d) {
-      e.push_back({-4 * stride[d] + d, &lo[d]});
+      e.push_back({slotIndex(-stride[d], d), &lo[d]});
       e.push_back({d, &hi[d]});
     }
     e.push_back({3, &diag});
@@ -355,7 +356,7 @@ void kernelCellRows(const Stencil &S, const InteriorTemplate &T, const FluidProp
     fx[T.pHi[c]] = nf / hc;
     fself += mu * nlo / (hc * hc);
     putFixed(T.minus[c][c], -mu * nlo / (hc * hc));
-    const PetscInt cself = lc * 4 + c, cm = (lc - sc) * 4 + c, cp = lhi * 4 + c;
+    const PetscInt cself = slotIndex(lc, c), cm = slotIndex(lc - sc, c), cp = slotIndex(lhi, c);
     const double us = conv ? itv(cself) : 0.0;
     if (conv) {
       const double vm = Sides && c != 0 && cs.lo[c] ? 0.0 : itv(cm); // known: the wall-normal face
@@ -386,8 +387,8 @@ void kernelCellRows(const Stencil &S, const InteriorTemplate &T, const FluidProp
           // (outside a side: the wall-normal face, 0; the neighbour: the reflection)
           const bool outside = Sides && sq == 0;
           const PetscInt f0 = side > 0 ? lc : lc - sd;
-          const double vd = outside ? 0.5 * (0.0 + 0.0) : 0.5 * (itv(f0 * 4 + d) + itv((f0 + sc) * 4 + d));
-          const double vq = outside ? mult[q] * us + 0.0 : itv((lc + side * sd) * 4 + c);
+          const double vd = outside ? 0.5 * (0.0 + 0.0) : 0.5 * (itv(slotIndex(f0, d)) + itv(slotIndex(f0 + sc, d)));
+          const double vq = outside ? mult[q] * us + 0.0 : itv(slotIndex(lc + side * sd, c));
           if (side > 0) flux(self, q, us, vq, rho * ne * vd, vol / hd, ne, hd);
           else flux(q, self, vq, us, rho * ne * vd, -vol / hd, ne, hd);
         }
@@ -408,7 +409,7 @@ void kernelCellRows(const Stencil &S, const InteriorTemplate &T, const FluidProp
     int kept = 0;
     for (int t = 0; t < 9; ++t)
       if (!Sides || target[t] == t) {
-        r.cols[kept] = lc * 4 + T.velOff[c][t];
+        r.cols[kept] = slotIndex(lc, 0) + T.velOff[c][t];
         r.vals[kept++] = fx[t];
       }
     r.n = kept;
@@ -435,7 +436,7 @@ void kernelCellRows(const Stencil &S, const InteriorTemplate &T, const FluidProp
   int kept = 0;
   for (int t = 0; t < 7; ++t)
     if (keep[t]) {
-      r.cols[kept] = lc * 4 + T.conOff[t];
+      r.cols[kept] = slotIndex(lc, 0) + T.conOff[t];
       r.vals[kept++] = vals[t];
     }
 }
@@ -465,9 +466,9 @@ StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProper
   }
   rowStart_ = rstart;
   std::vector<PetscInt> urows, prows;
-  urows.reserve((rend - rstart) / 4 * 3);
-  prows.reserve((rend - rstart) / 4);
-  for (PetscInt g = rstart; g < rend; ++g) ((g - rstart) % 4 == 3 ? prows : urows).push_back(g);
+  urows.reserve(cellOf(rend - rstart) * 3);
+  prows.reserve(cellOf(rend - rstart));
+  for (PetscInt g = rstart; g < rend; ++g) (isPressure(g - rstart) ? prows : urows).push_back(g);
   MPI_Comm comm = grid_.decomposition().comm();
   ISCreateGeneral(comm, (PetscInt)urows.size(), urows.data(), PETSC_COPY_VALUES, &isU_);
   ISCreateGeneral(comm, (PetscInt)prows.size(), prows.data(), PETSC_COPY_VALUES, &isP_);
@@ -676,7 +677,7 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
   DenseRow dense[4];
   interiorRows_ = 0;
   // Cells in owned order, so a row's owned offset (global row - first owned row) is
-  // ownedCell * 4 + component: no division to recover it from the ghosted index.
+  // slotIndex(ownedCell, component): no division to recover it from the ghosted index.
   PetscInt ownedCell = -1;
   for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
     for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
@@ -692,9 +693,9 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
         }
         // ---- momentum, component c, on the +c face of this cell
         for (int c = 0; c < 3; ++c) {
-          const PetscInt lrow = lcell * 4 + c;
+          const PetscInt lrow = slotIndex(lcell, c);
           if (interior >> c & 1) {
-            sink.row(ownedCell * 4 + c, dense[c]);
+            sink.row(slotIndex(ownedCell, c), dense[c]);
             ++interiorRows_;
             continue;
           }
@@ -702,7 +703,7 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
           const PetscInt f = cell[c] + 1;
           if (c != 0 && !S.per[c] && f == S.N[c]) { // wall-normal dummy
             if (fixedPart) r.addCol(lrow, dummyDiag);
-            sink.row(ownedCell * 4 + c, r);
+            sink.row(slotIndex(ownedCell, c), r);
             continue;
           }
           const bool half = (c == 0 && f == S.N[0]); // outlet face: half control volume
@@ -822,12 +823,12 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
             r.addRhs(vol * rho * S.faceAvg(c, p, kNOld) * S.value(S.old, self) / s.dt);
             r.part = kFixedPart;
           }
-          sink.row(ownedCell * 4 + c, r);
+          sink.row(slotIndex(ownedCell, c), r);
         }
         // ---- continuity: -div(n u) = -q, weighted by continuityScale
-        const PetscInt prow = lcell * 4 + 3;
+        const PetscInt prow = slotIndex(lcell, kSlotP);
         if (interior >> 3 & 1) {
-          sink.row(ownedCell * 4 + 3, dense[3]);
+          sink.row(slotIndex(ownedCell, kSlotP), dense[kSlotP]);
           ++interiorRows_;
           continue;
         }
@@ -844,7 +845,7 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
           r.addCol(prow, 0.0); // keep the diagonal in the pattern (fieldsplit, ILU)
           r.addRhs(-sc * S.medium(cell, kMassSource));
         }
-        sink.row(ownedCell * 4 + 3, r);
+        sink.row(slotIndex(ownedCell, kSlotP), r);
       }
   VecRestoreArrayRead(s.mediumLocal, &S.med);
   if (s.iterateLocal) VecRestoreArrayRead(s.iterateLocal, &S.it);
