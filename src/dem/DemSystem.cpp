@@ -575,16 +575,7 @@ double DemSystem::computeCriticalTimeStep() const {
       if (Kt > 0) dtc = std::min({dtc, std::sqrt(P_.m[i] / Kt), std::sqrt(P_.inertia[i] / Kr)});
     }
   if (cfg_.contacts)
-    for (int i = 0; i < nl; ++i) {
-      if (cfg_.contact.model == ContactModel::HertzMindlin) {
-        const double rho = P_.m[i] / (4.0 / 3.0 * M_PI * std::pow(P_.r[i], 3));
-        const double nu = cfg_.contact.poissonRatio, G = cfg_.contact.youngsModulus / (2 * (1 + nu));
-        dtc = std::min(dtc, M_PI * P_.r[i] * std::sqrt(rho / G) / (0.1631 * nu + 0.8766));
-      } else {
-        const double k = std::max(law_.kn, law_.kt);
-        dtc = std::min(dtc, std::sqrt(0.5 * P_.m[i] / k));
-      }
-    }
+    for (int i = 0; i < nl; ++i) dtc = std::min(dtc, law_.criticalStep(P_.m[i], P_.r[i]));
   double g;
   MPI_Allreduce(&dtc, &g, 1, MPI_DOUBLE, MPI_MIN, dec_.comm());
   return g;
