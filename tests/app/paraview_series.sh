@@ -16,26 +16,32 @@ if [ -z "${DISPLAY:-}" ]; then
     echo "SKIP: no display and no xvfb-run (Debian: apt-get install xvfb)"
     exit 77
   fi
-  # A display number of its own: two xvfb-run -a started together can both take :99.
-  run=(xvfb-run -a -n $((100 + $$ % 800)) -s "-screen 0 1280x1024x24" pvbatch)
+  xvfb=1
 fi
 work=$(mktemp -d /tmp/fibreperm_paraview_XXXXXX)
 trap 'rm -rf "$work"' EXIT
 mpirun --oversubscribe -n 2 "$FIBREPERM_EXE" -options_file "$FIBREPERM_SOURCE_DIR/input/bending.opts" \
   -bond_normal_stiffness 1.85e12 -inlet_velocity 0.05 -couple_interval 10000 -end_time 0.001 \
   -output_interval 0.0001 -output_dir "$work/run" > "$work/run.log" 2>&1 || { cat "$work/run.log"; exit 1; }
-# Xvfb sometimes is not ready when pvbatch connects ("bad X server connection"): that
-# alone is retried, twice at most; any other failure fails the test.
-for attempt in 1 2 3; do
-  if "${run[@]}" "$FIBREPERM_SOURCE_DIR/jobs/paraview_bending.py" "$work/run" --out "$work/fibres.png" \
+# Xvfb sometimes cannot serve the display it was given ("bad X server connection"):
+# that alone is retried, on another display number each time (xvfb-run -a alone can
+# hand two runs started together the same one); any other failure fails the test.
+for attempt in 1 2 3 4; do
+  cmd=("${run[@]}")
+  if [ "${xvfb:-0}" = 1 ]; then
+    cmd=(xvfb-run -a -n $((100 + ($$ * 7 + attempt * 131) % 800)) -e "$work/xvfb.log" -s "-screen 0 1280x1024x24" pvbatch)
+  fi
+  if "${cmd[@]}" "$FIBREPERM_SOURCE_DIR/jobs/paraview_bending.py" "$work/run" --out "$work/fibres.png" \
     > "$work/pv.log" 2>&1; then
     break
   fi
-  if [ "$attempt" -lt 3 ] && grep -q "bad X server connection" "$work/pv.log"; then
-    echo "note: the X server was not ready (attempt $attempt); again"
+  if [ "$attempt" -lt 4 ] && grep -q "bad X server connection" "$work/pv.log"; then
+    echo "note: the X server could not be reached (attempt $attempt); again on another display"
+    sleep 1
     continue
   fi
-  cat "$work/pv.log"; echo "FAIL: pvbatch failed"; exit 1
+  cat "$work/pv.log"; [ -s "$work/xvfb.log" ] && { echo "--- Xvfb:"; cat "$work/xvfb.log"; }
+  echo "FAIL: pvbatch failed"; exit 1
 done
 grep -E "time steps|wrote" "$work/pv.log"
 fail=0
