@@ -47,6 +47,7 @@ refuse $P "-fibre_arrangement" -fibre_arrangement triangular
 refuse $P "-drag_closure" -drag_closure ergun
 refuse $P "-drag_closure_arrangement" -drag_closure_arrangement pentagonal
 refuse $P "-fibre_volume" -fibre_volume ellipsoid
+refuse $B "-output_series" -output_series particles,bond
 refuse $P "-bundle_model" -bundle_model layered
 refuse $P "-accuracy" -accuracy precise
 refuse $P "-balance" -balance everything
