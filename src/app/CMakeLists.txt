@@ -1,4 +1,4 @@
-add_library(fibreperm_app AccuracyPreset.cpp Options.cpp Effects.cpp Output.cpp ParticleOutput.cpp Scene.cpp FluidOptions.cpp
+add_library(fibreperm_app AccuracyPreset.cpp Options.cpp Effects.cpp Output.cpp ParticleOutput.cpp SeriesOutput.cpp Scene.cpp FluidOptions.cpp
             scenes/ZoneFlow.cpp scenes/PorousSlabScene.cpp scenes/PermeabilityScene.cpp
             DemOptions.cpp BundleOptions.cpp scenes/TensionScene.cpp scenes/TensionTest.cpp scenes/CantileverScene.cpp scenes/CantileverTest.cpp
             scenes/BendingScene.cpp)

@@ -19,14 +19,12 @@
 #include "app/FluidOptions.h"
 #include "app/ParticleOutput.h"
 #include "app/Scene.h"
+#include "app/SeriesOutput.h"
 #include "couple/Coupler.h"
 #include "dem/FibreBuilder.h"
 #include "fvm/FlowDiagnostics.h"
 #include "io/Checkpoint.h"
-#include "io/Series.h"
 #include "io/TextFile.h"
-#include <sstream>
-#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -75,20 +73,7 @@ public:
                             "simulated time between history rows and series steps (fluid steps end on them); 0: "
                             "history every fluid step, no series",
                             0.0);
-    {
-      const std::string kinds =
-          opt.text("-output_series", "particles,fields,bonds",
-                   "what is written at every -output_interval (> 0) to DIR/<kind>_series.h5 with an XDMF temporal "
-                   "collection <kind>_series.xmf: a comma list of particles, fields, bonds, or none");
-      std::stringstream ss(kinds);
-      for (std::string k; std::getline(ss, k, ',');) {
-        if (k == "particles") series_.particles = true;
-        else if (k == "fields") series_.fields = true;
-        else if (k == "bonds") series_.bonds = true;
-        else if (k != "none")
-          throw InputError("-output_series: unknown kind '" + k + "' (a comma list of particles, fields, bonds, or none)");
-      }
-    }
+    series_.readOptions(opt);
     bundle_.readVoidFraction(opt);
     coupling_.readCoupling(opt);
     damping_ = readDampingCoefficient(opt);
@@ -288,11 +273,11 @@ public:
     PetscLogStagePush(ctx.effects.stage("drag"));
     coupler_->sampleForces(couple::viewOf(dem_->particles(), &axes_), *solver_, *medium_);
     PetscLogStagePop();
-    openSeries(ctx, restarted);
+    series_.open(ctx.comm, ctx.out, outInterval_, restarted ? startTime_ : -1.0);
     // A restart continues a series after the checkpoint's time, whose step (written
     // before the checkpoint) it holds already; a series without it (a new output
     // directory, another -output_interval) starts with the restart's state.
-    writeSeriesStep(timeAt(dem_->stepCount()), true);
+    series_.write(timeAt(dem_->stepCount()), seriesSources(), true);
     while (dem_->stepCount() < endStep_) {
       const long now = dem_->stepCount(), next = nextBoundary(now);
       const int k = (int)(next - now);
@@ -352,7 +337,7 @@ public:
       PetscLogStagePop();
       const long at = dem_->stepCount();
       if (outInterval_ <= 0 || isEvent(at, outInterval_) || at == endStep_) hist.row({time, tipMax, tipMean});
-      if (output) writeSeriesStep(time);
+      if (output) series_.write(time, seriesSources());
       const double c0 = MPI_Wtime();
       snapshot_->capture(record(fluidSteps, at, time), solver_->state(), medium_->global(), *dem_);
       captureSeconds += MPI_Wtime() - c0;
@@ -486,40 +471,12 @@ public:
         .set("checkpoint_bytes", (double)ckBytes)
         .set("checkpoint_write_s", ckSeconds)
         .set("snapshot_capture_s", captureSeconds);
-    int steps = 0;
-    double seriesSeconds = 0, seriesBytes = 0;
-    for (const auto *x : {seriesParticles_.get(), seriesFields_.get(), seriesBonds_.get()})
-      if (x) steps = std::max(steps, x->steps()), seriesSeconds += x->writeSeconds(), seriesBytes += (double)x->bytes();
-    s.set("series_steps", steps)
-        .set("series_write_s", seriesSeconds)
-        .set("series_bytes", seriesBytes)
-        .set("run_wall_s", MPI_Wtime() - t0);
+    series_.report(s);
+    s.set("run_wall_s", MPI_Wtime() - t0);
     return true;
   }
 
 private:
-  // What the series hold: -output_series.
-  struct SeriesKinds {
-    bool particles = false, fields = false, bonds = false;
-  };
-  // Collective. A restart also trims a series it will not write (its steps after the
-  // checkpoint's time belong to the run that went on past it).
-  void openSeries(RunContext &ctx, bool restarted) {
-    const double keep = restarted ? startTime_ : -1;
-    auto open = [&](bool on, const char *stem) -> std::unique_ptr<io::Series> {
-      on = on && outInterval_ > 0;
-      int exists = 0, rank = 0;
-      MPI_Comm_rank(ctx.comm, &rank);
-      if (rank == 0) exists = access(ctx.out.file(std::string(stem) + ".h5").c_str(), F_OK) == 0;
-      MPI_Bcast(&exists, 1, MPI_INT, 0, ctx.comm);
-      if (!on && !(restarted && exists)) return nullptr;
-      auto series = std::make_unique<io::Series>(ctx.comm, ctx.out.path(), stem, keep);
-      return on ? std::move(series) : nullptr;
-    };
-    seriesParticles_ = open(series_.particles, "particles_series");
-    seriesFields_ = open(series_.fields, "fields_series");
-    seriesBonds_ = open(series_.bonds, "bonds_series");
-  }
   DemColumns demColumns() const {
     return DemColumns(*dem_, *grid_, [this](int64_t gid) {
       const auto &c = layout_.centres[gid / nsf_];
@@ -536,36 +493,20 @@ private:
     if (!cells_) cells_ = std::make_unique<fvm::CellFields>(*grid_);
     return *cells_;
   }
-  // Collective: one step of each series at simulated time t (the state of step 5); with
-  // onlyMissing, only of those that have no step at t yet.
-  void writeSeriesStep(double t, bool onlyMissing = false) {
-    auto due = [&](const std::unique_ptr<io::Series> &x) {
-      return x && (!onlyMissing || x->lastTime() < t - 1e-9 * std::max(t, outInterval_));
+  // What a series step holds: the state of step 5 (positions, the forces there).
+  SeriesOutput::Sources seriesSources() {
+    SeriesOutput::Sources src;
+    src.particles = [this] {
+      stepColumns_ = std::make_unique<DemColumns>(demColumns()); // the columns point into its arrays
+      return std::make_pair((long long)dem_->particles().nlocal, particleColumns(*stepColumns_));
     };
-    if (due(seriesParticles_)) {
-      const DemColumns dc = demColumns();
-      const long long n = dem_->particles().nlocal;
-      long long total = 0;
-      MPI_Allreduce(&n, &total, 1, MPI_LONG_LONG, MPI_SUM, grid_->decomposition().comm());
-      seriesParticles_->add(t, [&](io::RankZeroH5 &f, const std::string &h5, const std::string &g) {
-        return io::xdmfPointGrid(h5, g, total, io::writeColumns(f, g, n, particleColumns(dc)), t);
-      });
-    }
-    if (due(seriesFields_)) {
-      const auto sets = fluidFieldSets(*grid_, *solver_, *medium_, cells());
-      const auto &gs = grid_->spec();
-      const double L[3] = {gs.length[0], gs.length[1], gs.length[2]};
-      const int N[3] = {gs.cells[0], gs.cells[1], gs.cells[2]};
-      seriesFields_->add(t, [&](io::RankZeroH5 &f, const std::string &h5, const std::string &g) {
-        return io::xdmfCellGrid(h5, g, L, N, io::writeFieldSets(f, g, sets), t);
-      });
-    }
-    if (due(seriesBonds_)) {
-      const BondLines b = bondLines(*dem_, *grid_);
-      seriesBonds_->add(t, [&](io::RankZeroH5 &f, const std::string &h5, const std::string &g) {
-        return writeBondLines(f, h5, g, b, t);
-      });
-    }
+    src.fields = [this] { return fluidFieldSets(*grid_, *solver_, *medium_, cells()); };
+    src.bonds = [this] { return bondLines(*dem_, *grid_); };
+    const auto &gs = grid_->spec();
+    for (int d = 0; d < 3; ++d) boxLength_[d] = gs.length[d], boxCells_[d] = gs.cells[d];
+    src.length = boxLength_;
+    src.cells = boxCells_;
+    return src;
   }
 
   // The chain's bending stiffness: a bond of radius R = lambda r resists bending by
@@ -669,8 +610,10 @@ private:
   double originTime_ = 0;
   std::vector<std::string> effects_;
   std::unique_ptr<io::Checkpoint> snapshot_;
-  SeriesKinds series_;
-  std::unique_ptr<io::Series> seriesParticles_, seriesFields_, seriesBonds_;
+  SeriesOutput series_;
+  std::unique_ptr<DemColumns> stepColumns_; // the arrays of the last series step's columns
+  double boxLength_[3] = {0, 0, 0};
+  int boxCells_[3] = {0, 0, 0};
   std::unique_ptr<fvm::CellFields> cells_;
   dem::FibreSpec fibreSpec_;
   double n_ = 0.65, thickness_ = 0.005, endTime_ = 0.02, outInterval_ = 0, damping_ = 0.7;
