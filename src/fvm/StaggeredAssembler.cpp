@@ -443,11 +443,6 @@ void kernelCellRows(const Stencil &S, const InteriorTemplate &T, const FluidProp
 
 } // namespace
 
-PetscInt StaggeredAssembler::patternLength(PetscInt off) const {
-  if (!patternStart_.empty()) return patternStart_[off + 1] - patternStart_[off];
-  return matI_[0][off + 1] - matI_[0][off] + matI_[1][off + 1] - matI_[1][off];
-}
-
 double StaggeredAssembler::inletVelocity(PetscInt j, PetscInt k, double n) const {
   return bc_.inletSuperficial(grid_.centre(1, j), grid_.centre(2, k)) / n;
 }
@@ -533,7 +528,7 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
     }
     void row(PetscInt off, const DenseRow &r) {
       if (!refresh && !r.variable) return; // A and b still hold it
-      if (self.patternLength(off) != r.n) throw std::logic_error("StaggeredAssembler: an interior row emitted other terms than its pattern");
+      if (self.store_.rowLength(off) != r.n) throw std::logic_error("StaggeredAssembler: an interior row emitted other terms than its pattern");
       b[off] = r.rhsFixed + r.rhsVariable; // its Fixed part is always emitted (kernelCellRows)
       if (!refresh && !r.variableMatrix) return;
       MatSetValuesRow(A, self.rowStart_ + off, r.vals);
@@ -557,34 +552,21 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
   PetscMPIInt size;
   MPI_Comm_size(comm, &size);
   const bool split = size > 1;
-  patternStart_.assign(split ? 0 : nloc + 1, 0); // one rank: the matrix's row starts
   genFixedStart_.assign(1, 0);
   genFixedRhs_.clear();
   fixedVals_.clear();
   for (int p = 0; p < 2; ++p) {
     slot_[p].clear();
     genSlotStart_[p].assign(1, 0);
-    matI_[p].clear();
-    matJ_[p].clear();
-    matA_[p].clear();
   }
-  // The diagonal block's arrays are reserved beyond their largest rows (15 columns), so
-  // they grow without copies; the general emitter's rows (slots, Fixed values) and the
-  // off-rank block are a few per cent of the rows and grow as needed: each reserve
-  // touches the 2 MiB huge page its block starts in.
-  matJ_[0].reserve((size_t)nloc * 15);
-  matA_[0].reserve((size_t)nloc * 15);
-  if (split)
-    for (int p = 0; p < 2; ++p) matI_[p].assign(nloc + 1, 0);
-  // Rows go straight into the matrix's own arrays: one rank, CSR with patternStart_ as
-  // its row starts; several, the diagonal block (local columns) and the rest (global
-  // columns), as MatCreateMPIAIJWithSplitArrays takes them (no copy, no second pass).
+  // The diagonal block is reserved beyond its largest rows (15 columns); the general
+  // emitter's rows (slots, Fixed values) are a few per cent of the rows and grow as
+  // needed. Rows go straight into the matrix's own arrays (no copy, no second pass).
+  store_.reset(nloc, rowStart_, rowStart_ + nloc, split, 15);
   struct Recorder {
     const PetscInt *globalOf;
     PetscScalar *b;
     StaggeredAssembler &self;
-    bool split;
-    PetscInt cstart, cend; // owned columns
     std::vector<PetscInt> raw, g;
     std::vector<PetscScalar> all; // the row's values, all parts, in column order
     PetscInt next = 0; // rows arrive in owned (global) order
@@ -597,7 +579,6 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       g.erase(std::unique(g.begin(), g.end()), g.end());
       if (g.size() > 255) throw std::logic_error("StaggeredAssembler: more than 255 columns in a row");
       const PetscInt np = (PetscInt)g.size(), f0 = self.genFixedStart_.back();
-      if (!split) self.patternStart_[off + 1] = self.patternStart_[off] + np;
       self.genFixedStart_.push_back(f0 + np);
       self.fixedVals_.resize(f0 + np, 0.0);
       // Each term's slot in the row, per part; terms sharing a global column add up
@@ -624,38 +605,20 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       for (int t = 0; t < r.n; ++t) g[t] = globalOf[r.cols[t]];
       for (int t = 1; t < r.n; ++t)
         if (g[t] <= g[t - 1]) throw std::logic_error("StaggeredAssembler: an interior row's columns are not in global order");
-      if (!split) self.patternStart_[off + 1] = self.patternStart_[off] + r.n;
       all.assign(r.vals, r.vals + r.n); // nothing stored: the kernel re-emits its Fixed part
       store(off, r.rhsFixed, r.rhsVariable);
     }
     // The row's right-hand side, and its columns g and values all into the matrix's arrays.
     void store(PetscInt off, double rhsFixed, double rhsVariable) {
       b[off] = rhsFixed + rhsVariable;
-      const PetscInt np = (PetscInt)g.size();
-      if (!split) {
-        self.matJ_[0].insert(self.matJ_[0].end(), g.begin(), g.end());
-        self.matA_[0].insert(self.matA_[0].end(), all.begin(), all.end());
-        return;
-      }
-      for (PetscInt t = 0; t < np; ++t) {
-        const bool diag = g[t] >= cstart && g[t] < cend;
-        self.matJ_[!diag].push_back(diag ? g[t] - cstart : g[t]);
-        self.matA_[!diag].push_back(all[t]);
-      }
-      for (int p = 0; p < 2; ++p) self.matI_[p][off + 1] = (PetscInt)self.matJ_[p].size();
+      self.store_.append(off, g, all);
     }
-  } rec{globalOf, nullptr, *this, split, rowStart_, rowStart_ + nloc, {}, {}, {}};
+  } rec{globalOf, nullptr, *this, {}, {}, {}};
   VecGetArray(b, &rec.b);
   emit(rec, s, kEmitAll);
   VecRestoreArray(b, &rec.b);
   ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf);
-  if (!split)
-    MatCreateSeqAIJWithArrays(comm, nloc, nloc, patternStart_.data(), matJ_[0].data(), matA_[0].data(), &A);
-  else
-    MatCreateMPIAIJWithSplitArrays(comm, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE, matI_[0].data(),
-                                   matJ_[0].data(), matA_[0].data(), matI_[1].data(), matJ_[1].data(),
-                                   matA_[1].data(), &A);
-  MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);
+  A = store_.create(comm);
 }
 
 template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblyState &s, EmitParts parts) const {

@@ -13,6 +13,7 @@
 // Rows are written so that the Stokes part is symmetric: [A B^T; B 0].
 #include "fvm/FlowProblem.h"
 #include "mesh/Grid.h"
+#include "fvm/MatrixStorage.h"
 #include "sys/LargePages.h"
 #include <petscmat.h>
 #include <vector>
@@ -60,25 +61,18 @@ private:
   const mesh::Grid &grid_;
   FluidProperties fluid_;
   FlowBoundary bc_;
-  // From the first assembly. One rank: row r's values are [patternStart_[r],
-  // patternStart_[r+1]) of the matrix's arrays, in sorted global column order; several:
-  // the two blocks' row starts (matI_) give the row's length (patternLength).
-  // The general emitter's rows, g-th in emission order (the same at every assembly):
-  // its emitted Fixed (p = 0) and Variable (p = 1) terms land at
-  // slot_[p][genSlotStart_[p][g] .. genSlotStart_[p][g+1]) (indices into the row);
-  // fixedVals_[genFixedStart_[g] .. genFixedStart_[g+1]) and genFixedRhs_[g] are its
-  // Fixed part at the last refresh (the kernel re-emits its rows' Fixed part instead, so
-  // nothing is stored per kernel row).
-  sys::LargePageVector<PetscInt> patternStart_, genFixedStart_;
+  // From the first assembly. The general emitter's rows, g-th in emission order (the
+  // same at every assembly): its emitted Fixed (p = 0) and Variable (p = 1) terms land
+  // at slot_[p][genSlotStart_[p][g] .. genSlotStart_[p][g+1]) (indices into the row,
+  // whose values are in sorted global column order); fixedVals_[genFixedStart_[g] ..
+  // genFixedStart_[g+1]) and genFixedRhs_[g] are its Fixed part at the last refresh
+  // (the kernel re-emits its rows' Fixed part instead, so nothing is stored per kernel
+  // row).
+  sys::LargePageVector<PetscInt> genFixedStart_;
   sys::LargePageVector<unsigned char> slot_[2];
   sys::LargePageVector<PetscInt> genSlotStart_[2];
   sys::LargePageVector<PetscScalar> fixedVals_, genFixedRhs_;
-  PetscInt patternLength(PetscInt off) const;
-  // The matrix's own storage (MatCreate*AIJWithArrays; freed after it, with the
-  // assembler): CSR of the diagonal block [0] (one rank: all of it, with patternStart_
-  // as its row starts) and the rest [1].
-  sys::LargePageVector<PetscInt> matI_[2], matJ_[2];
-  sys::LargePageVector<PetscScalar> matA_[2];
+  MatrixStorage store_; // the matrix's own arrays (freed with the assembler, after the matrix)
   PetscInt rowStart_ = 0;
   bool interiorKernel_ = true;
   mutable PetscInt interiorRows_ = 0;
