@@ -38,16 +38,6 @@ int rankOf(MPI_Comm c) {
   MPI_Comm_rank(c, &r);
   return r;
 }
-// Rank 0's reason (empty: none) for a failed write of `path`, shared; throws
-// io::IoError on every rank when there is one, so no rank runs on alone.
-void shareFailure(MPI_Comm comm, std::string why, const std::string &path) {
-  int len = (int)why.size();
-  MPI_Bcast(&len, 1, MPI_INT, 0, comm);
-  if (!len) return;
-  why.resize((size_t)len);
-  MPI_Bcast(&why[0], len, MPI_CHAR, 0, comm);
-  throw io::IoError("cannot write " + path + ": " + why);
-}
 std::string systemError() { return std::strerror(errno ? errno : EIO); }
 void mkdirs(const std::string &p) {
   std::string cur;
@@ -127,7 +117,7 @@ History::History(MPI_Comm comm, const std::string &path, const std::vector<std::
     if (!(ok && std::fflush(f_) == 0)) why = systemError();
   }
   MPI_Bcast(&kept, 1, MPI_INT, 0, comm);
-  shareFailure(comm, why, path);
+  io::shareFailure(comm, why, path);
   continued_ = kept != 0;
 }
 History::~History() {
@@ -142,7 +132,7 @@ void History::row(const std::vector<double> &v) {
     // Flushed: a crash later keeps every row already written; a full disk shows here.
     if (!(ok && std::fprintf(f_, "\n") >= 0 && std::fflush(f_) == 0)) why = systemError();
   }
-  shareFailure(comm_, why, path_);
+  io::shareFailure(comm_, why, path_);
 }
 
 } // namespace app

@@ -20,6 +20,10 @@ void writeTextFile(MPI_Comm comm, const std::string &path, const std::string &te
     if (why.empty() && std::rename(tmp.c_str(), path.c_str()) != 0) why = std::strerror(errno ? errno : EIO);
     if (!why.empty()) std::remove(tmp.c_str());
   }
+  shareFailure(comm, why, path);
+}
+
+void shareFailure(MPI_Comm comm, std::string why, const std::string &path) {
   int len = (int)why.size();
   MPI_Bcast(&len, 1, MPI_INT, 0, comm);
   if (!len) return;
