@@ -142,15 +142,19 @@ if s:
           f"-fibre_volume sphere: the fluid sees 2/3 of the fibre volume (porosity {s['fluid_porosity']:.5f}, solid "
           f"error {s['solid_volume_error']:+.4f})")
 
-# The homogeneous bed through the solver against each closure's closed form.
+def homogeneous_bed(cl, what, tol, digits, *extra):
+    """The homogeneous bed through the solver against closure cl's closed form."""
+    s = run(2, "-bundle_model", "homogeneous", "-bundle_thickness", "0.015", "-drag_closure", cl, *extra)
+    if not s:
+        check(False, f"{what}, {cl}")
+        return
+    e = s["closure_relative_error"]
+    check(abs(e) < tol, f"{what}, {cl}: K/d^2 {s['dimensionless_permeability']:.{digits}e} vs the closed form "
+          f"{s['closure_dimensionless_permeability']:.{digits}e} ({e:+.2e}, within {tol:g})")
+
+
 for cl in ("difelice", "fibre_array"):
-    s = run(2, "-bundle_model", "homogeneous", "-bundle_thickness", "0.015", "-drag_closure", cl, *tight)
-    if s:
-        e = s["closure_relative_error"]
-        check(abs(e) < 1e-8, f"homogeneous bed, {cl}: K/d^2 {s['dimensionless_permeability']:.10e} vs the closed form "
-              f"{s['closure_dimensionless_permeability']:.10e} ({e:+.2e}, within 1e-8)")
-    else:
-        check(False, f"homogeneous bed, {cl}")
+    homogeneous_bed(cl, "homogeneous bed", 1e-8, 10, *tight)
 
 # Re = 100 (U = 1.25 m/s) with the default solver caps: converged, and on the homogeneous
 # bed the closed form of each closure at that Re (its inertial part included) is met.
@@ -159,11 +163,5 @@ for cl in ("difelice", "fibre_array"):
     s = run(2, "-drag_closure", cl, *re100)
     check(s is not None and s["converged"] and abs(s["reynolds_number"] - 100) < 1e-9,
           f"Re = 100, {cl}, default caps: converged (K/d^2 {s and s['dimensionless_permeability']:.5e})")
-    s = run(2, "-bundle_model", "homogeneous", "-bundle_thickness", "0.015", "-drag_closure", cl, *re100)
-    if s:
-        e = s["closure_relative_error"]
-        check(abs(e) < 1e-6, f"Re = 100 homogeneous bed, {cl}: K/d^2 {s['dimensionless_permeability']:.8e} vs the "
-              f"closed form at that Re {s['closure_dimensionless_permeability']:.8e} ({e:+.2e}, within 1e-6)")
-    else:
-        check(False, f"Re = 100 homogeneous bed, {cl}")
+    homogeneous_bed(cl, "Re = 100 homogeneous bed (the closed form at that Re)", 1e-6, 8, *re100)
 check.finish()
