@@ -81,7 +81,7 @@ int main(int argc, char **argv) {
     cfg.bonds = false;
     cfg.contacts = true;
     cfg.gravity = true;
-    cfg.contact.model = ContactModel::HertzMindlin;
+    cfg.contact.model = "hertz_mindlin";
     cfg.contact.youngsModulus = 5e6;
     cfg.contact.poissonRatio = 0.3;
     cfg.contact.restitution = 0.5;

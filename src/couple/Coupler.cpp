@@ -61,26 +61,38 @@ void Coupler::attachSteady(fvm::FlowSolver &solver, const ParticleView &p, Petsc
   });
 }
 
+namespace {
+const dem::FieldSpec kCoef{"coupling_coefficient", 1, dem::Carried};
+const dem::FieldSpec kCoefAxial{"coupling_coefficient_axial", 1, dem::Carried};
+const dem::FieldSpec kAxis{"coupling_axis", 1, dem::Carried};
+const dem::FieldSpec kVel{"coupling_velocity", 1, dem::Carried};
+const dem::FieldSpec kForce{"coupling_force", 1, dem::Carried};
+} // namespace
+
+void FrozenCoupling::addFields(dem::Particles &P) { FrozenCoupling{P}; }
+
+FrozenCoupling::FrozenCoupling(dem::Particles &P)
+    : coef_(P.field<double>(P.addField<double>(kCoef)).data()),
+      coefAxial_(P.field<double>(P.addField<double>(kCoefAxial)).data()),
+      axis_(P.field<dem::V3>(P.addField<dem::V3>(kAxis)).data()),
+      vel_(P.field<dem::V3>(P.addField<dem::V3>(kVel)).data()),
+      force_(P.field<dem::V3>(P.addField<dem::V3>(kForce)).data()) {}
+
 void Coupler::freeze(dem::Particles &P, double dt) const {
   if ((size_t)P.nlocal * 3 != pf_.total.size())
     throw std::logic_error("Coupler::freeze: not the particles of the last sampleForces");
+  const FrozenCoupling fc(P);
   for (int i = 0; i < P.nlocal; ++i) {
     const double m = P.m[i];
     auto relaxed = [&](double c) { return c > 0 ? m / dt * (1 - std::exp(-c * dt / m)) : 0.0; };
-    P.couplingCoef[i] = relaxed(pf_.c[i]);
-    P.couplingCoefAxial[i] = relaxed(pf_.cAxial[i]);
+    fc.coef_[i] = relaxed(pf_.c[i]);
+    fc.coefAxial_[i] = relaxed(pf_.cAxial[i]);
     for (int k = 0; k < 3; ++k) {
-      P.couplingVel[i][k] = pf_.uf[3 * i + k];
-      P.couplingAxis[i][k] = pf_.axis[3 * i + k];
-      P.couplingForce[i][k] = pf_.total[3 * i + k] - pf_.drag[3 * i + k];
+      fc.vel_[i][k] = pf_.uf[3 * i + k];
+      fc.axis_[i][k] = pf_.axis[3 * i + k];
+      fc.force_[i][k] = pf_.total[3 * i + k] - pf_.drag[3 * i + k];
     }
   }
-}
-
-dem::V3 Coupler::frozenForce(const dem::Particles &P, int i) {
-  const double ct = P.couplingCoef[i], ca = P.couplingCoefAxial[i];
-  const dem::V3 w = P.couplingVel[i] - P.v[i], t = P.couplingAxis[i];
-  return ct * w + ((ca - ct) * dot(w, t)) * t + P.couplingForce[i];
 }
 
 } // namespace couple

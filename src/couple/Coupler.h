@@ -29,6 +29,34 @@ struct CouplerSettings {
   DragClosureParams closureParams;
 };
 
+// The coupling state each owned particle carries between fluid steps, as fields couple
+// adds to dem::Particles (they migrate with the particle and go to checkpoints): the
+// drag coefficients across and along the axis as one DEM step relaxes them (kg/s), the
+// axis, the fluid velocity the drag relaxes towards, the explicit force. A view holds
+// P's fields as they are: make one after P last changed size.
+class FrozenCoupling {
+public:
+  // Adds the fields to P (idempotent); before particles are restored from a checkpoint
+  // so their records hold them.
+  static void addFields(dem::Particles &P);
+  // The fields of P (added if absent).
+  explicit FrozenCoupling(dem::Particles &P);
+  // The force on local particle i in a DEM step: the frozen drag against the
+  // particle's current velocity, plus the explicit forces.
+  dem::V3 force(const dem::Particles &P, int i) const {
+    const double ct = coef_[i], ca = coefAxial_[i];
+    const dem::V3 w = vel_[i] - P.v[i], t = axis_[i];
+    return ct * w + ((ca - ct) * dot(w, t)) * t + force_[i];
+  }
+  // The explicit part (every force but the drag) of particle i.
+  const dem::V3 &explicitForce(int i) const { return force_[i]; }
+
+private:
+  friend class Coupler;
+  double *coef_, *coefAxial_;
+  dem::V3 *axis_, *vel_, *force_;
+};
+
 // The owned particles of a DEM system (axes: one per particle, or null).
 ParticleView viewOf(const dem::Particles &P, const std::vector<dem::V3> *axes = nullptr);
 
@@ -48,14 +76,11 @@ public:
   // inside the log stage. p must stay valid while the solver runs.
   void attachSteady(fvm::FlowSolver &solver, const ParticleView &p, PetscLogStage stage);
 
-  // The last forces into P's coupling payload (P: the particles of the last
+  // The last forces into P's FrozenCoupling (P: the particles of the last
   // sampleForces), the drag coefficients relaxed exactly over one DEM step of dt:
   // m/dt (1 - exp(-c dt/m)), stable for any response time; computed here once per
   // fluid step, not in every DEM step.
   void freeze(dem::Particles &P, double dt) const;
-  // The force on local particle i in a DEM step: the frozen drag against the
-  // particle's current velocity, plus the other forces.
-  static dem::V3 frozenForce(const dem::Particles &P, int i);
 
   const ParticleForces &forces() const { return pf_; }
   const VoidFraction &voidFractionObject() const { return vf_; }

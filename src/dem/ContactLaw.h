@@ -12,6 +12,8 @@
 #include "dem/contacts/HertzMindlin.h"
 #include "dem/contacts/LinearSpringDashpot.h"
 #include <cmath>
+#include <memory>
+#include <vector>
 
 namespace dem {
 
@@ -47,29 +49,39 @@ inline V3 contactForce(const Model &model, double mu, V3 n, double delta, double
   return Fn * n + Ft;
 }
 
-// The model of ContactParams::model with the friction: what the pair list and the
-// walls call.
+class ContactList;
+struct MinImage;
+class Particles;
+
+// One contact model with the friction, chosen by name (ContactParams::model): what the
+// pair list and the walls call. history: the model's historyDoubles() values.
 class ContactLaw {
 public:
-  ContactLaw() : ContactLaw(ContactParams{}) {}
-  explicit ContactLaw(const ContactParams &c)
-      : model_(c.model), hertz_(c), linear_(c), mu_(c.friction) {}
-  V3 force(V3 n, double delta, double Rstar, double sm, V3 vrel, V3 &shear, double dt) const {
-    return model_ == ContactModel::HertzMindlin ? contactForce(hertz_, mu_, n, delta, Rstar, sm, vrel, shear, dt)
-                                                : contactForce(linear_, mu_, n, delta, Rstar, sm, vrel, shear, dt);
-  }
-  double criticalStep(double m, double r) const {
-    return model_ == ContactModel::HertzMindlin ? hertz_.criticalStep(m, r) : linear_.criticalStep(m, r);
-  }
-  int historyDoubles() const {
-    return model_ == ContactModel::HertzMindlin ? HertzMindlin::kHistoryDoubles : LinearSpringDashpot::kHistoryDoubles;
-  }
-
-private:
-  ContactModel model_;
-  HertzMindlin hertz_;
-  LinearSpringDashpot linear_;
-  double mu_;
+  virtual ~ContactLaw() = default;
+  virtual V3 force(V3 n, double delta, double Rstar, double sm, V3 vrel, double *history, double dt) const = 0;
+  // Every pair force of the step (ContactList::compute with the model inlined).
+  virtual void computePairs(ContactList &pairs, const Particles &P, const MinImage &mi, double dt) const = 0;
+  virtual double criticalStep(double m, double r) const = 0;
+  virtual int historyDoubles() const = 0;
 };
+
+// A model's force with the friction, by value in the pair loop.
+template <class Model> struct ModelForce {
+  Model model;
+  double mu;
+  V3 force(V3 n, double delta, double Rstar, double sm, V3 vrel, V3 &shear, double dt) const {
+    return contactForce(model, mu, n, delta, Rstar, sm, vrel, shear, dt);
+  }
+};
+
+// The model registered as c.model; std::invalid_argument for an unknown name or
+// parameters the model refuses.
+std::unique_ptr<ContactLaw> makeContactLaw(const ContactParams &c);
+
+struct ContactModelInfo {
+  const char *name, *help;
+};
+// The registered models, in registration order (the first is the default).
+std::vector<ContactModelInfo> contactModels();
 
 } // namespace dem

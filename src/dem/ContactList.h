@@ -37,9 +37,10 @@ public:
 
   // Computes all pair forces of the step (dt = 0: no history increment).
   // Pairs out of contact keep a zero force (touching[k] = 0).
-  void compute(const Particles &P, const MinImage &miRef, const ContactLaw &lawRef, double dt) {
+  // Law: a ModelForce (ContactLaw::computePairs calls this).
+  template <class Law> void compute(const Particles &P, const MinImage &miRef, const Law &lawRef, double dt) {
     // Local copies: the force stores below could alias doubles behind references.
-    const ContactLaw law = lawRef;
+    const Law law = lawRef;
     const MinImage mi = miRef;
     const int np = (int)a.size();
     const V3 *__restrict x = P.x.data(), *__restrict v = P.v.data(), *__restrict w = P.w.data();

@@ -21,8 +21,11 @@
 #include "dem/Params.h"
 #include "dem/Particles.h"
 #include "dem/TimeStep.h"
+#include "dem/Walls.h"
 #include "mesh/Decomposition.h"
 #include <functional>
+#include <map>
+#include <memory>
 #include <vector>
 
 namespace dem {
@@ -47,18 +50,18 @@ struct BrokenBondEvent {
 };
 
 // Everything a restart needs from the DEM, as fixed-size records: the packed
-// migration records of the particles (every per-particle field, contact wall
-// history and coupling payload), intact bonds with their force/moment history,
+// restart records of the particles (every field declared Restart, DEM's and those an
+// owner added, e.g. couple's frozen coupling), intact bonds with their force/moment history,
 // touching contact pairs with their tangential spring, broken-bond events.
 // saveState() returns this rank's share (each bond and contact once, where its
 // lower-gid end is owned); restoreState() takes the whole set from every rank.
 struct DemState {
   std::vector<char> particles, bonds, contacts, broken;
-  size_t particleRecordBytes = 0; // particleBytes(nwall) of the system that saved it
+  size_t particleRecordBytes = 0; // particleBytes() of the system that saved it
   long step = 0;
   double time = 0, dt = 0, maxBondLength = 0;
   long contactExclusionSpan = 0; // DemSystem::contactExclusionSpan of the system saved
-  static size_t particleBytes(int nwall); // record sizes (particles padded to whole doubles)
+  static size_t particleBytes(const Particles &P); // P's restart record, padded to whole doubles
   static constexpr size_t kBondBytes = kBondRecordDoubles * sizeof(double);
   static constexpr size_t kContactBytes = 5 * sizeof(double);
   static constexpr size_t kBrokenBytes = 3 * sizeof(double);
@@ -101,15 +104,15 @@ public:
   const ContactList &contactPairs() const { return pairs_; }
   const DemConfig &config() const { return cfg_; }
   const mesh::Decomposition &decomposition() const { return dec_; }
-  double timeStep() const { return dt_; }
-  double criticalTimeStep() const { return dtCrit_; }
-  long stepCount() const { return step_; }
-  double time() const { return time_; }
-  double haloWidth() const { return halo_; }
-  double skin() const { return skin_; }
-  long rebuilds() const { return rebuilds_; }
+  double timeStep() const { return clock_.dt; }
+  double criticalTimeStep() const { return clock_.dtCrit; }
+  long stepCount() const { return clock_.step; }
+  double time() const { return clock_.time; }
+  double haloWidth() const { return lists_.halo; }
+  double skin() const { return lists_.skin; }
+  long rebuilds() const { return lists_.rebuilds; }
   // Particles this rank sent to another owner so far.
-  long migrated() const { return migrated_; }
+  long migrated() const { return lists_.migrated; }
   // Bonds owned here (lower-gid end local) that broke, with the step.
   const std::vector<BrokenBondEvent> &brokenBonds() const { return broken_; }
   // Spheres of one fibre whose gids differ by at most this never form contacts: the
@@ -117,7 +120,7 @@ public:
   // or touching when the system was set up (LAMMPS's special-bond exclusion for
   // chains; a broken bond between overlapping spheres stays a gap, never a contact).
   // Kept through migration and restart.
-  long contactExclusionSpan() const { return exclusionSpan_; }
+  long contactExclusionSpan() const { return excl_.span; }
   // The fibre axis at each local particle: the mean direction, from lower to higher
   // gid, of its intact bonds (zero without one). Valid between steps.
   void fibreAxes(std::vector<V3> &out) const;
@@ -125,10 +128,10 @@ public:
   // While on, each force evaluation keeps, per owned particle, the sum of its bond
   // forces and of its contact forces (particles and walls), in local order (for
   // output): they are the current state's when forcePartsRecorded().
-  void recordForceParts(bool on) { recordParts_ = on; }
-  bool forcePartsRecorded() const { return partsStep_ == step_ && bondForce_.size() == (size_t)P_.nlocal; }
-  const std::vector<V3> &bondForces() const { return bondForce_; }
-  const std::vector<V3> &contactForces() const { return contactForce_; }
+  void recordForceParts(bool on) { parts_.record = on; }
+  bool forcePartsRecorded() const { return parts_.step == clock_.step && parts_.bond.size() == (size_t)P_.nlocal; }
+  const std::vector<V3> &bondForces() const { return parts_.bond; }
+  const std::vector<V3> &contactForces() const { return parts_.contact; }
 
   // --- diagnostics (collective) ---
   Energies energies() const;
@@ -141,38 +144,70 @@ public:
   double maxSpeed() const;
 
 private:
+  struct Clock {
+    double dt = 0, dtCrit = 0, time = 0;
+    long step = 0;
+  };
+  // Halo, skin and the rebuild trigger (docs/dem.md).
+  struct Lists {
+    double skin = 0, halo = 0, rmax = 0, maxDisp2 = 0;
+    long rebuilds = 0, sinceRebuild = 0, migrated = 0;
+    bool brokeSinceRebuild = false;
+  };
+  // The global counts every exchange must keep (cfg.checkCounts).
+  struct Counts {
+    long particles = 0, bonds = 0, brokenOwnedSinceCheck = 0;
+  };
+  struct Exclusion {
+    long span = 0;
+    bool known = false;   // set up (or restored from a checkpoint)
+    long builtOverlap = 0; // the largest same-fibre overlap the lists saw while set up
+  };
+  struct ForceParts {
+    bool record = false;
+    long step = -1; // the step whose parts bond and contact hold
+    std::vector<V3> bond, contact;
+  };
+  // Migration messages to one rank: particle, bond and contact records.
+  struct Outgoing {
+    std::vector<char> particles, bonds, history;
+    int np = 0, nb = 0, nh = 0;
+  };
+
   const mesh::Decomposition &dec_;
   DemConfig cfg_;
   MinImage mi_;
-  ContactLaw law_;
+  std::unique_ptr<ContactLaw> law_; // with contacts only
+  Walls walls_;
   Particles P_;
   BondStore bonds_;
   ContactList pairs_;
   Exchange ex_;
   std::vector<std::function<void(DemSystem &)>> hooks_;
-  std::vector<int> wallDim_, wallSide_; // enabled walls
-  double dt_ = 0, dtCrit_ = 0, skin_ = 0, halo_ = 0, rmax_ = 0, maxBondLen_ = 0;
-  long step_ = 0, rebuilds_ = 0, sinceRebuild_ = 0, migrated_ = 0;
-  double time_ = 0, maxDisp2_ = 0;
-  bool brokeSinceRebuild_ = false, setUp_ = false;
-  long expectParticles_ = 0, expectBonds_ = 0, brokenOwnedSinceCheck_ = 0;
-  long exclusionSpan_ = 0;
-  bool spanKnown_ = false; // set up (or restored from a checkpoint)
-  long builtOverlapSpan_ = 0;
+  Clock clock_;
+  Lists lists_;
+  Counts expect_;
+  Exclusion excl_;
+  ForceParts parts_;
+  double maxBondLen_ = 0;
+  bool setUp_ = false;
   std::vector<BrokenBondEvent> broken_;
-
   HistoryMap restoredHistory_; // contact springs from a restart, merged at the first rebuild
 
   void prepare();
+  void checkHalo() const;
+  void findExclusionSpan();
   void rebuild();
+  void migrate(HistoryMap &hist);
+  std::map<int, Outgoing> departures(HistoryMap &hist);
+  void arrivals(const std::vector<std::pair<int, std::vector<char>>> &in, HistoryMap &hist);
+  void relist(const HistoryMap &hist);
   void computeForces(double dt);
-  bool recordParts_ = false;
-  long partsStep_ = -1; // the step whose force parts bondForce_ and contactForce_ hold
-  std::vector<V3> bondForce_, contactForce_;
-  void integrateFirst();
-  void integrateSecond();
+  void updateBonds(double dt);
   double computeCriticalTimeStep() const;
   void checkCounts();
+  void restoreRecords(const DemState &all);
+  void restoreClock(const DemState &all, bool keepSavedDt, double requestedDt);
 };
 
 } // namespace dem

@@ -1,4 +1,5 @@
 #include "dem/Exchange.h"
+#include "dem/Check.h"
 #include <algorithm>
 #include <stdexcept>
 
@@ -17,28 +18,28 @@ std::vector<std::pair<int, std::vector<char>>> Exchange::sparse(std::map<int, st
   for (auto &kv : out) {
     if (kv.first == me) { in.emplace_back(me, std::move(kv.second)); continue; }
     reqs.emplace_back();
-    MPI_Issend(kv.second.data(), (int)kv.second.size(), MPI_BYTE, kv.first, kTagSparse, comm, &reqs.back());
+    DEM_CHECK(MPI_Issend(kv.second.data(), (int)kv.second.size(), MPI_BYTE, kv.first, kTagSparse, comm, &reqs.back()));
   }
   MPI_Request barrier = MPI_REQUEST_NULL;
   bool inBarrier = false;
   for (;;) {
     int flag = 0;
     MPI_Status st;
-    MPI_Iprobe(MPI_ANY_SOURCE, kTagSparse, comm, &flag, &st);
+    DEM_CHECK(MPI_Iprobe(MPI_ANY_SOURCE, kTagSparse, comm, &flag, &st));
     if (flag) {
       int count = 0;
-      MPI_Get_count(&st, MPI_BYTE, &count);
+      DEM_CHECK(MPI_Get_count(&st, MPI_BYTE, &count));
       std::vector<char> buf(count);
-      MPI_Recv(buf.data(), count, MPI_BYTE, st.MPI_SOURCE, kTagSparse, comm, MPI_STATUS_IGNORE);
+      DEM_CHECK(MPI_Recv(buf.data(), count, MPI_BYTE, st.MPI_SOURCE, kTagSparse, comm, MPI_STATUS_IGNORE));
       in.emplace_back(st.MPI_SOURCE, std::move(buf));
     }
     if (!inBarrier) {
       int done = 0;
-      MPI_Testall((int)reqs.size(), reqs.data(), &done, MPI_STATUSES_IGNORE);
-      if (done) { MPI_Ibarrier(comm, &barrier); inBarrier = true; }
+      DEM_CHECK(MPI_Testall((int)reqs.size(), reqs.data(), &done, MPI_STATUSES_IGNORE));
+      if (done) { DEM_CHECK(MPI_Ibarrier(comm, &barrier)); inBarrier = true; }
     } else {
       int done = 0;
-      MPI_Test(&barrier, &done, MPI_STATUS_IGNORE);
+      DEM_CHECK(MPI_Test(&barrier, &done, MPI_STATUS_IGNORE));
       if (done) break;
     }
   }
@@ -85,11 +86,11 @@ void Exchange::buildHalo(Particles &P, double h) {
         }
         links_.push_back(std::move(L));
       }
-  exchange(P, Particles::kGhostStatic, true);
+  exchange(P, P.ghostDoubles(true), true);
 }
 
 void Exchange::forward(Particles &P) {
-  if (!links_.empty()) exchange(P, Particles::kGhostDynamic, false);
+  if (!links_.empty()) exchange(P, P.ghostDoubles(false), false);
 }
 
 long Exchange::ghostsSent() const {
@@ -118,14 +119,14 @@ void Exchange::exchange(Particles &P, int width, bool statics) {
         continue;
       }
       reqs.emplace_back();
-      MPI_Irecv(&counts[l], 1, MPI_INT, links_[l].rank, kTagCount + oppositeIdx(links_[l].idx), comm, &reqs.back());
+      DEM_CHECK(MPI_Irecv(&counts[l], 1, MPI_INT, links_[l].rank, kTagCount + oppositeIdx(links_[l].idx), comm, &reqs.back()));
     }
     for (int l = 0; l < nl; ++l) {
       if (links_[l].rank == me) continue;
       reqs.emplace_back();
-      MPI_Isend(&sendCounts[l], 1, MPI_INT, links_[l].rank, kTagCount + links_[l].idx, comm, &reqs.back());
+      DEM_CHECK(MPI_Isend(&sendCounts[l], 1, MPI_INT, links_[l].rank, kTagCount + links_[l].idx, comm, &reqs.back()));
     }
-    MPI_Waitall((int)reqs.size(), reqs.data(), MPI_STATUSES_IGNORE);
+    DEM_CHECK(MPI_Waitall((int)reqs.size(), reqs.data(), MPI_STATUSES_IGNORE));
     int ng = 0;
     for (int l = 0; l < nl; ++l) { links_[l].recvStart = P.nlocal + ng; links_[l].recvCount = counts[l]; ng += counts[l]; }
     P.resizeGhosts(ng);
@@ -139,28 +140,21 @@ void Exchange::exchange(Particles &P, int width, bool statics) {
   }
   sbuf_.resize(soff_[nl]);
   rbuf_.resize(roff_[nl]);
-  for (int l = 0; l < nl; ++l) {
-    double *o = sbuf_.data() + soff_[l];
-    for (int i : links_[l].send) {
-      if (statics) P.packGhostStatic(i, o);
-      else P.packGhostDynamic(i, o);
-      o += width;
-    }
-  }
+  for (int l = 0; l < nl; ++l) P.packGhosts(links_[l].send, sbuf_.data() + soff_[l], statics);
   std::vector<MPI_Request> reqs;
   reqs.reserve(2 * nl);
   const int tag = statics ? kTagStatic : kTagDynamic;
   for (int l = 0; l < nl; ++l) {
     if (links_[l].rank == me || links_[l].recvCount == 0) continue;
     reqs.emplace_back();
-    MPI_Irecv(rbuf_.data() + roff_[l], links_[l].recvCount * width, MPI_DOUBLE, links_[l].rank,
-              tag + oppositeIdx(links_[l].idx), comm, &reqs.back());
+    DEM_CHECK(MPI_Irecv(rbuf_.data() + roff_[l], links_[l].recvCount * width, MPI_DOUBLE, links_[l].rank,
+              tag + oppositeIdx(links_[l].idx), comm, &reqs.back()));
   }
   for (int l = 0; l < nl; ++l) {
     if (links_[l].rank == me || links_[l].send.empty()) continue;
     reqs.emplace_back();
-    MPI_Isend(sbuf_.data() + soff_[l], (int)links_[l].send.size() * width, MPI_DOUBLE, links_[l].rank,
-              tag + links_[l].idx, comm, &reqs.back());
+    DEM_CHECK(MPI_Isend(sbuf_.data() + soff_[l], (int)links_[l].send.size() * width, MPI_DOUBLE, links_[l].rank,
+              tag + links_[l].idx, comm, &reqs.back()));
   }
   // Self-images: copy directly from the opposite link's send buffer.
   for (int l = 0; l < nl; ++l) {
@@ -168,19 +162,15 @@ void Exchange::exchange(Particles &P, int width, bool statics) {
     const int src = linkOf(oppositeIdx(links_[l].idx));
     std::copy(sbuf_.begin() + soff_[src], sbuf_.begin() + soff_[src + 1], rbuf_.begin() + roff_[l]);
   }
-  MPI_Waitall((int)reqs.size(), reqs.data(), MPI_STATUSES_IGNORE);
+  DEM_CHECK(MPI_Waitall((int)reqs.size(), reqs.data(), MPI_STATUSES_IGNORE));
   for (int l = 0; l < nl; ++l) {
-    const double *in = rbuf_.data() + roff_[l];
     const Link &L = links_[l];
-    for (int k = 0; k < L.recvCount; ++k, in += width) {
+    P.unpackGhosts(L.recvStart, L.recvCount, rbuf_.data() + roff_[l], statics);
+    if (!statics) continue;
+    for (int k = 0; k < L.recvCount; ++k) {
       const int g = L.recvStart + k;
-      if (statics) {
-        P.unpackGhostStatic(g, in);
-        P.xbin[g] = P.x[g] + L.shift;
-        P.origin[g] = L.rank == me ? links_[linkOf(oppositeIdx(L.idx))].send[k] : -1;
-      } else {
-        P.unpackGhostDynamic(g, in);
-      }
+      P.xbin[g] = P.x[g] + L.shift;
+      P.origin[g] = L.rank == me ? links_[linkOf(oppositeIdx(L.idx))].send[k] : -1;
     }
   }
 }

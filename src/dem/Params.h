@@ -2,15 +2,14 @@
 // Typed parameters of the DEM. No option parsing here: src/app fills these.
 #include "dem/Vec3.h"
 #include <array>
+#include <string>
 
 namespace dem {
-
-enum class ContactModel { LinearSpringDashpot, HertzMindlin };
 
 // Particle-particle and particle-wall contact law. Damping follows the
 // restitution coefficient (LIGGGHTS / Tsuji form: ContactLaw.h).
 struct ContactParams {
-  ContactModel model = ContactModel::HertzMindlin;
+  std::string model = "hertz_mindlin"; // a name of the contact model registry (ContactLaw.h)
   double youngsModulus = 5e6;   // Pa (Hertz-Mindlin)
   double poissonRatio = 0.3;    // (Hertz-Mindlin)
   double normalStiffness = 0;   // N/m (linear spring-dashpot)

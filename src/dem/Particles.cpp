@@ -1,12 +1,54 @@
 #include "dem/Particles.h"
-#include "sys/ByteCodec.h"
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
 namespace dem {
 
-using sys::get;
-using sys::put;
+template <class T> void Particles::declare(const char *name, std::vector<T> Particles::*m, unsigned traffic) {
+  cols_.cols.push_back(std::make_unique<MemberColumn<T>>(FieldSpec{name, 1, traffic}, m));
+}
+
+// DEM's fields, in record order (a record starts with the position: restoreState
+// reads it to find the owner). 1/m and 1/I follow from m and I on arrival.
+Particles::Particles() {
+  constexpr unsigned kinematic = Ghost | GhostStep | Carried;
+  declare("position", &Particles::x, kinematic);
+  declare("velocity", &Particles::v, kinematic);
+  declare("angular_velocity", &Particles::w, kinematic);
+  declare("orientation", &Particles::q, Carried);
+  declare("force", &Particles::f, Carried);
+  declare("torque", &Particles::t, Carried);
+  declare("external_force", &Particles::fext, Carried);
+  declare("prescribed_velocity", &Particles::vpres, Carried);
+  declare("rebuild_position", &Particles::x0, Carried);
+  declare("radius", &Particles::r, Ghost | Carried);
+  declare("mass", &Particles::m, Ghost | Carried);
+  declare("inertia", &Particles::inertia, Ghost | Carried);
+  declare("volume", &Particles::vol, Carried);
+  declare("segment", &Particles::seg, Carried);
+  declare("inverse_mass", &Particles::invm, 0);
+  declare("inverse_inertia", &Particles::invI, 0);
+  declare("gid", &Particles::gid, Ghost | Carried);
+  declare("fibre", &Particles::fibre, Ghost | Carried);
+  declare("flags", &Particles::flags, Ghost | Carried);
+  declare("wall_history", &Particles::wallHistory, Carried);
+  declare("bin_position", &Particles::xbin, GhostSlots);
+  declare("origin", &Particles::origin, GhostSlots);
+  cols_.cols[findField("wall_history")]->setWidth(0);
+}
+
+int Particles::findField(const std::string &name) const {
+  for (size_t k = 0; k < cols_.cols.size(); ++k)
+    if (cols_.cols[k]->spec().name == name) return (int)k;
+  return -1;
+}
+
+void Particles::setWallHistory(int nwall, int doubles) {
+  if (nlocal || nghost) throw std::logic_error("Particles::setWallHistory with particles stored");
+  wallWidth_ = nwall * doubles;
+  cols_.cols[findField("wall_history")]->setWidth(wallWidth_);
+}
 
 int Particles::addLocal(const ParticleInit &p) {
   if (nghost) throw std::logic_error("Particles::addLocal with ghosts present");
@@ -36,120 +78,113 @@ int Particles::addLocal(const ParticleInit &p) {
 void Particles::resizeLocal(int n) {
   nghost = 0;
   nlocal = n;
-  x.resize(n); v.resize(n); w.resize(n); q.resize(n);
-  f.resize(n); t.resize(n); fext.resize(n); vpres.resize(n); x0.resize(n);
-  couplingCoef.resize(n); couplingCoefAxial.resize(n); couplingAxis.resize(n);
-  couplingVel.resize(n); couplingForce.resize(n);
-  r.resize(n); m.resize(n); inertia.resize(n); invm.resize(n); invI.resize(n);
-  vol.resize(n); seg.resize(n);
-  gid.resize(n); fibre.resize(n); flags.resize(n);
-  wallShear.resize((size_t)n * nwall * 3);
-  xbin.resize(n); origin.resize(n);
+  for (auto &c : cols_.cols) c->resize(*this, n);
 }
 
 void Particles::clearGhosts() { resizeLocal(nlocal); }
 
 void Particles::resizeGhosts(int ng) {
   nghost = ng;
-  const int n = nlocal + ng;
-  x.resize(n); v.resize(n); w.resize(n);
-  r.resize(n); m.resize(n); inertia.resize(n);
-  gid.resize(n); fibre.resize(n); flags.resize(n);
-  xbin.resize(n); origin.resize(n);
-  // f, t, fext, q, vpres, x0, wallShear stay local-sized.
+  for (auto &c : cols_.cols)
+    if (c->has(GhostSlots)) c->resize(*this, size());
 }
 
 void Particles::moveLocal(int d, int s) {
   if (d == s) return;
-  x[d] = x[s]; v[d] = v[s]; w[d] = w[s]; q[d] = q[s];
-  f[d] = f[s]; t[d] = t[s]; fext[d] = fext[s]; vpres[d] = vpres[s]; x0[d] = x0[s];
-  couplingCoef[d] = couplingCoef[s]; couplingCoefAxial[d] = couplingCoefAxial[s]; couplingAxis[d] = couplingAxis[s];
-  couplingVel[d] = couplingVel[s]; couplingForce[d] = couplingForce[s];
-  r[d] = r[s]; m[d] = m[s]; inertia[d] = inertia[s]; invm[d] = invm[s]; invI[d] = invI[s];
-  vol[d] = vol[s]; seg[d] = seg[s];
-  gid[d] = gid[s]; fibre[d] = fibre[s]; flags[d] = flags[s];
-  for (int k = 0; k < 3 * nwall; ++k) wallShear[(size_t)d * 3 * nwall + k] = wallShear[(size_t)s * 3 * nwall + k];
+  for (auto &c : cols_.cols) {
+    const size_t rb = c->recordBytes();
+    char *b = c->bytes(*this);
+    if (rb) std::memcpy(b + d * rb, b + s * rb, rb);
+  }
 }
 
 void Particles::permuteLocal(const std::vector<int> &order) {
-  Particles tmp;
-  tmp.nwall = nwall;
-  tmp.resizeLocal(nlocal);
-  for (int k = 0; k < nlocal; ++k) {
-    const int s = order[k];
-    tmp.x[k] = x[s]; tmp.v[k] = v[s]; tmp.w[k] = w[s]; tmp.q[k] = q[s];
-    tmp.f[k] = f[s]; tmp.t[k] = t[s]; tmp.fext[k] = fext[s]; tmp.vpres[k] = vpres[s]; tmp.x0[k] = x0[s];
-    tmp.couplingCoef[k] = couplingCoef[s]; tmp.couplingCoefAxial[k] = couplingCoefAxial[s];
-    tmp.couplingAxis[k] = couplingAxis[s]; tmp.couplingVel[k] = couplingVel[s]; tmp.couplingForce[k] = couplingForce[s];
-    tmp.r[k] = r[s]; tmp.m[k] = m[s]; tmp.inertia[k] = inertia[s]; tmp.invm[k] = invm[s]; tmp.invI[k] = invI[s];
-    tmp.vol[k] = vol[s]; tmp.seg[k] = seg[s];
-    tmp.gid[k] = gid[s]; tmp.fibre[k] = fibre[s]; tmp.flags[k] = flags[s];
-    for (int c = 0; c < 3 * nwall; ++c) tmp.wallShear[(size_t)k * 3 * nwall + c] = wallShear[(size_t)s * 3 * nwall + c];
+  clearGhosts();
+  std::vector<char> tmp;
+  for (auto &c : cols_.cols) {
+    const size_t rb = c->recordBytes();
+    if (!rb) continue;
+    char *b = c->bytes(*this);
+    tmp.resize(rb * nlocal);
+    for (int k = 0; k < nlocal; ++k) std::memcpy(tmp.data() + k * rb, b + order[k] * rb, rb);
+    std::memcpy(b, tmp.data(), tmp.size());
   }
-  std::swap(*this, tmp);
 }
 
-size_t Particles::packedSize(int nwall) {
-  // x v w f t fext vpres x0 couplingAxis couplingVel couplingForce; q;
-  // couplingCoef couplingCoefAxial r m inertia vol seg; gid fibre flags; walls
-  return sizeof(V3) * 11 + sizeof(Quat) + 7 * sizeof(double) + sizeof(int64_t) + sizeof(int32_t) + sizeof(uint8_t) +
-         sizeof(double) * 3 * nwall;
+size_t Particles::recordBytes(unsigned traffic) const {
+  size_t n = 0;
+  for (const auto &c : cols_.cols)
+    if (c->has(traffic)) n += c->recordBytes();
+  return n;
 }
 
-void Particles::pack(int i, std::vector<char> &b) const {
-  put(b, x[i]); put(b, v[i]); put(b, w[i]); put(b, q[i]);
-  put(b, f[i]); put(b, t[i]); put(b, fext[i]); put(b, vpres[i]);
-  put(b, x0[i]);
-  put(b, couplingCoef[i]); put(b, couplingCoefAxial[i]); put(b, couplingAxis[i]);
-  put(b, couplingVel[i]); put(b, couplingForce[i]);
-  put(b, r[i]); put(b, m[i]); put(b, inertia[i]); put(b, vol[i]); put(b, seg[i]);
-  put(b, gid[i]); put(b, fibre[i]); put(b, flags[i]);
-  for (int k = 0; k < 3 * nwall; ++k) put(b, wallShear[(size_t)i * 3 * nwall + k]);
+void Particles::pack(int i, std::vector<char> &b, unsigned traffic) const {
+  const size_t at = b.size();
+  b.resize(at + recordBytes(traffic));
+  char *o = b.data() + at;
+  Particles &self = const_cast<Particles &>(*this); // bytes() reads only
+  for (const auto &c : cols_.cols) {
+    if (!c->has(traffic)) continue;
+    const size_t rb = c->recordBytes();
+    if (rb) std::memcpy(o, c->bytes(self) + i * rb, rb);
+    o += rb;
+  }
 }
 
-int Particles::unpackLocal(const char *&p) {
+int Particles::unpackLocal(const char *&p, unsigned traffic) {
   const int i = nlocal;
   resizeLocal(nlocal + 1);
-  x[i] = get<V3>(p); v[i] = get<V3>(p); w[i] = get<V3>(p); q[i] = get<Quat>(p);
-  f[i] = get<V3>(p); t[i] = get<V3>(p); fext[i] = get<V3>(p); vpres[i] = get<V3>(p);
-  x0[i] = get<V3>(p);
-  couplingCoef[i] = get<double>(p); couplingCoefAxial[i] = get<double>(p); couplingAxis[i] = get<V3>(p);
-  couplingVel[i] = get<V3>(p); couplingForce[i] = get<V3>(p);
-  r[i] = get<double>(p); m[i] = get<double>(p); inertia[i] = get<double>(p);
-  vol[i] = get<double>(p); seg[i] = get<double>(p);
+  for (auto &c : cols_.cols) {
+    if (!c->has(traffic)) continue;
+    const size_t rb = c->recordBytes();
+    if (rb) std::memcpy(c->bytes(*this) + i * rb, p, rb);
+    p += rb;
+  }
   invm[i] = 1.0 / m[i];
   invI[i] = 1.0 / inertia[i];
-  gid[i] = get<int64_t>(p); fibre[i] = get<int32_t>(p); flags[i] = get<uint8_t>(p);
-  for (int k = 0; k < 3 * nwall; ++k) wallShear[(size_t)i * 3 * nwall + k] = get<double>(p);
   return i;
 }
 
-void Particles::packGhostStatic(int i, double *o) const {
-  packGhostDynamic(i, o);
-  o[9] = r[i]; o[10] = m[i]; o[11] = inertia[i];
-  std::memcpy(&o[12], &gid[i], sizeof(int64_t)); // bit copy: gids survive exactly
-  o[13] = (double)fibre[i];
-  o[14] = (double)flags[i];
+namespace {
+size_t wholeDoubles(size_t bytes) { return (bytes + sizeof(double) - 1) / sizeof(double); }
+unsigned ghostBit(bool statics) { return statics ? GhostRebuild : GhostStep; }
+} // namespace
+
+int Particles::ghostDoubles(bool statics) const {
+  size_t n = 0;
+  for (const auto &c : cols_.cols)
+    if (c->has(ghostBit(statics))) n += wholeDoubles(c->recordBytes());
+  return (int)n;
 }
 
-void Particles::unpackGhostStatic(int g, const double *in) {
-  unpackGhostDynamic(g, in);
-  r[g] = in[9]; m[g] = in[10]; inertia[g] = in[11];
-  std::memcpy(&gid[g], &in[12], sizeof(int64_t));
-  fibre[g] = (int32_t)in[13];
-  flags[g] = (uint8_t)in[14];
+void Particles::packGhosts(const std::vector<int> &locals, double *out, bool statics) const {
+  const size_t width = ghostDoubles(statics);
+  Particles &self = const_cast<Particles &>(*this); // bytes() reads only
+  size_t off = 0;
+  for (const auto &c : cols_.cols) {
+    if (!c->has(ghostBit(statics))) continue;
+    const size_t rb = c->recordBytes();
+    const char *b = c->bytes(self);
+    double *o = out + off;
+    for (int i : locals) {
+      std::memcpy(o, b + i * rb, rb);
+      o += width;
+    }
+    off += wholeDoubles(rb);
+  }
 }
 
-void Particles::packGhostDynamic(int i, double *o) const {
-  o[0] = x[i].x; o[1] = x[i].y; o[2] = x[i].z;
-  o[3] = v[i].x; o[4] = v[i].y; o[5] = v[i].z;
-  o[6] = w[i].x; o[7] = w[i].y; o[8] = w[i].z;
-}
-
-void Particles::unpackGhostDynamic(int g, const double *in) {
-  x[g] = {in[0], in[1], in[2]};
-  v[g] = {in[3], in[4], in[5]};
-  w[g] = {in[6], in[7], in[8]};
+void Particles::unpackGhosts(int first, int count, const double *in, bool statics) {
+  const size_t width = ghostDoubles(statics);
+  size_t off = 0;
+  for (auto &c : cols_.cols) {
+    if (!c->has(ghostBit(statics))) continue;
+    const size_t rb = c->recordBytes();
+    char *b = c->bytes(*this);
+    const double *p = in + off;
+    for (int g = first; g < first + count; ++g, p += width) std::memcpy(b + g * rb, p, rb);
+    off += wholeDoubles(rb);
+  }
 }
 
 } // namespace dem

@@ -17,7 +17,7 @@ namespace io {
 namespace {
 
 // 3: the medium is the one after the step's closing void fraction (docs/checkpoint.md).
-const char *kFormat = "fibreperm-checkpoint-3";
+const char *kFormat = "fibreperm-checkpoint-4";
 
 // PETSc errors become return codes (no trace on stderr) and HDF5 keeps its
 // error stack to itself while a checkpoint is read or written; restored on exit.

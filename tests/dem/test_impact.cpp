@@ -77,7 +77,7 @@ int main(int argc, char **argv) {
     const double r = 40e-6, rho = 1500, v = 0.1;
     const double m = rho * 4.0 / 3.0 * M_PI * r * r * r;
     ContactParams hz;
-    hz.model = ContactModel::HertzMindlin;
+    hz.model = "hertz_mindlin";
     hz.youngsModulus = 5e6;
     hz.poissonRatio = 0.3;
     hz.friction = 0.5;
@@ -108,7 +108,7 @@ int main(int argc, char **argv) {
     demtest::checkRel("Hertz pair e=0.5 at v/10: restitution", slow.restitution, 0.5, 1e-3);
 
     ContactParams lin;
-    lin.model = ContactModel::LinearSpringDashpot;
+    lin.model = "linear_spring_dashpot";
     lin.normalStiffness = 50.0;
     lin.restitution = 0.5;
     lin.friction = 0.5;

@@ -17,7 +17,7 @@ static std::vector<ParticleState> run(MPI_Comm comm, long steps, long *rebuilds,
   DemConfig cfg;
   cfg.bonds = false;
   cfg.contacts = true;
-  cfg.contact.model = ContactModel::HertzMindlin;
+  cfg.contact.model = "hertz_mindlin";
   cfg.contact.youngsModulus = 5e6;
   cfg.contact.restitution = 0.7;
   cfg.contact.friction = 0.5;

@@ -134,6 +134,7 @@ public:
     cfg.bond = fibre_.bond;
     cfg.dtSafety = fibre_.dtSafety;
     dem_ = std::make_unique<dem::DemSystem>(grid_->decomposition(), cfg);
+    couple::FrozenCoupling::addFields(dem_->particles());
     effects_ = ctx.effects.list();
     Vec savedMedium = nullptr; // the checkpoint's medium, put back after the set-up void fraction
     if (!restart_.empty()) {
@@ -231,7 +232,8 @@ public:
     // payload), so the hook needs no other rank's data.
     dem_->addForceHook([](dem::DemSystem &s) {
       dem::Particles &P = s.particles();
-      for (int i = 0; i < P.nlocal; ++i) P.fext[i] = couple::Coupler::frozenForce(P, i);
+      const couple::FrozenCoupling fc(P);
+      for (int i = 0; i < P.nlocal; ++i) P.fext[i] = fc.force(P, i);
     });
     PetscLogStagePush(ctx.effects.stage("flow"));
     solver_->prepare(*medium_);
@@ -379,14 +381,15 @@ public:
     const double EI = bendingStiffness(), I = M_PI * std::pow(fibreSpec_.diameter, 4) / 64, E = EI / I;
     // Per fibre: total fluid load x, its drag part, discrete-load deflection, tip x.
     std::vector<double> loc(4 * (size_t)nf, 0.0), glob(4 * (size_t)nf, 0.0);
-    const dem::Particles &P = dem_->particles();
+    dem::Particles &P = dem_->particles();
+    const couple::FrozenCoupling fc(P);
     for (int i = 0; i < P.nlocal; ++i) {
       const int fib = (int)(P.gid[i] / nsf_), k = (int)(P.gid[i] % nsf_);
       if (k < clamped_) continue;
-      const double Fx = couple::Coupler::frozenForce(P, i)[0];
+      const double Fx = fc.force(P, i)[0];
       const double a = (k - clamped_ + 1) * Lb; // distance from the clamp
       loc[4 * fib] += Fx;
-      loc[4 * fib + 1] += Fx - P.couplingForce[i][0];
+      loc[4 * fib + 1] += Fx - fc.explicitForce(i)[0];
       loc[4 * fib + 2] += Fx * a * a * (3 * L - a) / (6 * EI);
       if (k == nsf_ - 1) loc[4 * fib + 3] = P.x[i][0] - layout_.centres[fib][0];
     }

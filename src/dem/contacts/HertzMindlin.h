@@ -11,6 +11,8 @@ namespace dem {
 
 class HertzMindlin {
 public:
+  static constexpr const char *kName = "hertz_mindlin";
+  static constexpr const char *kHelp = "Hertz normal + Mindlin tangential (-contact_youngs_modulus, -contact_poisson_ratio)";
   explicit HertzMindlin(const ContactParams &c)
       : Estar_(c.youngsModulus / (2.0 * (1.0 - c.poissonRatio * c.poissonRatio))),
         Gstar_(c.youngsModulus / (4.0 * (2.0 - c.poissonRatio) * (1.0 + c.poissonRatio))),
@@ -29,7 +31,7 @@ public:
     const double rho = m / (4.0 / 3.0 * M_PI * std::pow(r, 3)), G = E_ / (2 * (1 + nu_));
     return M_PI * r * std::sqrt(rho / G) / (0.1631 * nu_ + 0.8766);
   }
-  static constexpr int kHistoryDoubles = 3; // the tangential spring
+  static constexpr int kHistoryDoubles = kTangentialSpringDoubles;
 
 private:
   double Estar_, Gstar_, E_, nu_, dampN_ = 0, dampT_ = 0;
