@@ -1,4 +1,5 @@
 #include "app/DemOptions.h"
+#include "dem/ContactLaw.h"
 
 namespace app {
 
@@ -18,6 +19,34 @@ double readFibreLength(OptionReader &opt, double sceneLength, const std::string 
 
 double readDampingCoefficient(OptionReader &opt) {
   return opt.real("-damping_coefficient", 0.7, "", "local damping alpha (with effect 'damping')", 0.0, 1.0, false);
+}
+
+dem::ContactParams readContactParams(OptionReader &opt) {
+  const dem::ContactParams def;
+  dem::ContactParams c;
+  opt.group("Contacts (effect 'contacts')");
+  std::vector<std::string> names;
+  std::string help = "contact model:";
+  for (const dem::ContactModelInfo &m : dem::contactModels()) {
+    names.push_back(m.name);
+    help += std::string(" ") + m.name + " = " + m.help + ";";
+  }
+  help.pop_back();
+  c.model = opt.text("-contact_model", def.model, help.c_str(), names);
+  c.youngsModulus = opt.real("-contact_youngs_modulus", def.youngsModulus, "Pa", "Young's modulus E (hertz_mindlin)",
+                             0.0, 1e300, true);
+  c.poissonRatio = opt.real("-contact_poisson_ratio", def.poissonRatio, "", "Poisson's ratio nu (hertz_mindlin)", 0.0,
+                            0.5, false);
+  c.normalStiffness = opt.real("-contact_normal_stiffness", def.normalStiffness, "N/m",
+                               "normal spring k_n (linear_spring_dashpot: required)", 0.0);
+  c.tangentialStiffness = opt.real("-contact_tangential_stiffness", def.tangentialStiffness, "N/m",
+                                   "tangential spring k_t (linear_spring_dashpot); 0: 2/7 k_n", 0.0);
+  c.restitution = opt.real("-contact_restitution", def.restitution, "",
+                           "coefficient of normal restitution e (sets the damping)", 0.0, 1.0, true);
+  c.friction = opt.real("-contact_friction", def.friction, "", "Coulomb friction coefficient mu", 0.0);
+  if (!opt.helpOnly() && c.model == "linear_spring_dashpot" && !(c.normalStiffness > 0))
+    throw InputError("-contact_model linear_spring_dashpot needs a positive -contact_normal_stiffness (N/m)");
+  return c;
 }
 
 void FibreSetup::read(OptionReader &opt, double defaultLength, const std::string &lengthWhat) {

@@ -16,6 +16,11 @@ double readFibreLength(OptionReader &opt, double sceneLength, const std::string 
 // -damping_coefficient: the local damping alpha of effect `damping`.
 double readDampingCoefficient(OptionReader &opt);
 
+// The contact options (effect `contacts`): -contact_model, a name of dem's contact model
+// registry, and the parameters of the models, with dem::ContactParams's defaults.
+// InputError for a linear spring-dashpot without -contact_normal_stiffness.
+dem::ContactParams readContactParams(OptionReader &opt);
+
 struct FibreSetup {
   dem::FibreSpec fibre;
   dem::BondParams bond;

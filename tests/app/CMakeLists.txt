@@ -45,3 +45,7 @@ set_tests_properties(app_outputs PROPERTIES TIMEOUT 300 LABELS "app;np2" PROCESS
 add_test(NAME app_paraview_series COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview_series.sh)
 set_tests_properties(app_paraview_series PROPERTIES TIMEOUT 300 LABELS "app;np2;paraview" PROCESSORS 2
   SKIP_RETURN_CODE 77 ENVIRONMENT "${FIBREPERM_TEST_ENV}")
+# The contact model chosen by -contact_model, against a linear spring-dashpot wall impact.
+add_executable(test_contact_model test_contact_model.cpp)
+target_link_libraries(test_contact_model PRIVATE fibreperm_app)
+fibreperm_add_mpi_test(NAME app_contact_model COMMAND test_contact_model RANKS 1 LABELS app)

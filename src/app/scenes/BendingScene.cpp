@@ -77,6 +77,7 @@ public:
     bundle_.readVoidFraction(opt);
     coupling_.readCoupling(opt);
     damping_ = readDampingCoefficient(opt);
+    contact_ = readContactParams(opt);
     opt.group("Checkpoint and restart");
     ckInterval_ = opt.real("-checkpoint_interval", 0.0, "s",
                            "simulated time between checkpoints (DIR/checkpoint.h5, replaced atomically; one more at the "
@@ -132,6 +133,7 @@ public:
     cfg.damping = fx.has("damping");
     cfg.dampingCoefficient = damping_;
     cfg.bond = fibre_.bond;
+    cfg.contact = contact_;
     cfg.dtSafety = fibre_.dtSafety;
     dem_ = std::make_unique<dem::DemSystem>(grid_->decomposition(), cfg);
     couple::FrozenCoupling::addFields(dem_->particles());
@@ -605,6 +607,7 @@ private:
 
   FluidSetup set_;
   FibreSetup fibre_;
+  dem::ContactParams contact_;
   CouplingSetup coupling_;
   double ckInterval_ = 0, startTime_ = 0;
   std::string restart_;
