@@ -5,7 +5,8 @@
 
 namespace couple {
 
-Interpolation::Interpolation(const mesh::Grid &grid, double viscosity, int reach) : grid_(grid), mu_(viscosity) {
+Interpolation::Interpolation(const mesh::Grid &grid, double viscosity, int reach)
+    : grid_(grid), bnd_(grid), mu_(viscosity) {
   dmRaw_ = grid.createCompatible(5); // u, v, w, p, n
   dmF_ = grid.createCompatible(kDof, std::max(1, reach));
   DMCreateGlobalVector(dmRaw_, &rawG_);
@@ -81,11 +82,7 @@ void Interpolation::update(Vec cellVelocity, Vec cellPressure, const fvm::Medium
           // Viscous stress divergence mu Laplacian(u), mirrored neighbours at sides.
           for (int q = 0; q < 3; ++q) {
             const double uc = r[k][j][i][q];
-            double sign = 1;
-            if (d > 0 && !per) {
-              const mesh::SideKind kind = grid_.side(d);
-              if (kind == mesh::SideKind::Wall || (kind == mesh::SideKind::Slip && q == d)) sign = -1;
-            }
+            const double sign = d > 0 && !per ? bnd_.mirrorSign(d, q) : 1.0;
             const double um = lowSide ? sign * uc : nb(-1)[q];
             const double up = highSide ? sign * uc : nb(1)[q];
             o[kDivTau + q] += mu_ * (up - 2 * uc + um) / (h * h);
@@ -106,10 +103,7 @@ double Interpolation::value(PetscInt i, PetscInt j, PetscInt k, int comp) const 
     if (grid_.periodic(d)) continue;
     if (a[d] >= 0 && a[d] < N[d]) continue;
     a[d] = a[d] < 0 ? 0 : N[d] - 1;
-    if (d > 0 && comp < 3) {
-      const mesh::SideKind kind = grid_.side(d);
-      if (kind == mesh::SideKind::Wall || (kind == mesh::SideKind::Slip && comp == d)) sign = -sign;
-    }
+    if (d > 0 && comp < 3) sign *= bnd_.mirrorSign(d, comp);
   }
   return sign * f_[a[2]][a[1]][a[0]][comp];
 }

@@ -20,6 +20,7 @@
 // force sampled so sums to the -(1 - n) grad p that Model A's fluid leaves to the
 // particles.
 #include "couple/Footprint.h"
+#include "fvm/Boundary.h"
 #include "fvm/Medium.h"
 
 namespace couple {
@@ -52,6 +53,7 @@ private:
   double value(PetscInt i, PetscInt j, PetscInt k, int comp) const; // with boundary mirroring
   static void unpack(const double *acc /*kDof*/, FluidSample &out);
   const mesh::Grid &grid_;
+  const fvm::Boundary bnd_; // the sides' mirror signs
   double mu_;
   DM dmRaw_ = nullptr, dmF_ = nullptr;
   Vec rawG_ = nullptr, rawL_ = nullptr, fG_ = nullptr, fL_ = nullptr;

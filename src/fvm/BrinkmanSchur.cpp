@@ -1,4 +1,5 @@
 #include "fvm/BrinkmanSchur.h"
+#include "fvm/Boundary.h"
 #include "fvm/FlowSolver.h"
 #include "sys/LargePages.h"
 #include <algorithm>
@@ -155,19 +156,19 @@ double BrinkmanSchur::mobility(double n1, double n2, double r1, double r2, doubl
 // The Oseen reaction's largest share of a face coefficient's denominator (collective).
 double BrinkmanSchur::measureOseenShare(const double *por, const double *res, double dt) const {
   if (convRate_ <= 0) return 0;
-  const auto N = grid_.cells();
   const double rho = fluid_.density;
   PetscInt gs[3], gm[3];
   DMDAGetGhostCorners(dm1_, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
   const PetscInt stride[3] = {1, gm[0], gm[0] * gm[1]};
   const auto s = grid_.ownedStart(), c = grid_.ownedCount();
+  const Boundary bnd(grid_);
   double share = 0;
   for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
     for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
       for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
         const PetscInt idx[3] = {i, j, k}, a = ((k - gs[2]) * gm[1] + (j - gs[1])) * gm[0] + (i - gs[0]);
         for (int d = 0; d < 3; ++d) {
-          if (idx[d] + 1 >= N[d] && !grid_.periodic(d)) continue; // the +d face is a side (outlet: half face of a)
+          if (bnd.pressureFace(d, 1, idx[d]) != Boundary::Face::Open) continue; // a side (outlet: half face of a)
           const PetscInt b2 = a + stride[d];
           const double n = 0.5 * (por[a] + por[b2]), reaction = convRate_ * rho * n;
           double rest = n * n * 0.5 * (res[a] + res[b2]) + eps_;
@@ -181,7 +182,6 @@ double BrinkmanSchur::measureOseenShare(const double *por, const double *res, do
 }
 
 void BrinkmanSchur::update(Vec mediumLocal, double dt) {
-  const auto N = grid_.cells();
   const double mu = fluid_.viscosity;
   // Per ghosted cell (the medium's layout is dm1_'s with kMediumDof): porosity, beta and
   // the series resistance beta/n^2, so each face costs one division.
@@ -231,6 +231,7 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   DMDAVecGetArray(dm1_, scale_, &sc);
   double h[3] = {grid_.h(0), grid_.h(1), grid_.h(2)};
   auto s = grid_.ownedStart(), c = grid_.ownedCount();
+  const Boundary bnd(grid_);
   PetscInt row = 0;
   for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
     for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
@@ -245,10 +246,10 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
           for (int side = -1; side <= 1; side += 2) {
             PetscInt q[3] = {i, j, k};
             q[d] += side;
-            const bool outside = q[d] < 0 || q[d] >= N[d];
-            if (outside && !grid_.periodic(d)) {
-              if (d == 0 && side > 0) diag += 2 * weight(lc, lc) / h2; // outlet: p given at h/2
-              continue; // inlet, walls: no flux
+            const Boundary::Face face = bnd.pressureFace(d, side, idx[d]);
+            if (face != Boundary::Face::Open) {
+              if (face == Boundary::Face::Pressure) diag += 2 * weight(lc, lc) / h2; // p given at h/2
+              continue; // known normal velocity: no flux
             }
             const PetscInt lq = local(q);
             const double w = weight(lc, lq) / h2;

@@ -1,2 +1,2 @@
-add_library(fibreperm_fvm Medium.cpp MatrixStorage.cpp StaggeredAssembler.cpp FlowSolver.cpp FlowDiagnostics.cpp BrinkmanSchur.cpp SchurUpperJacobi.cpp DarcyStart.cpp)
+add_library(fibreperm_fvm Medium.cpp MatrixStorage.cpp Boundary.cpp StaggeredAssembler.cpp FlowSolver.cpp FlowDiagnostics.cpp BrinkmanSchur.cpp SchurUpperJacobi.cpp DarcyStart.cpp)
 target_link_libraries(fibreperm_fvm PUBLIC fibreperm_mesh)

@@ -1,4 +1,5 @@
 #include "fvm/DarcyStart.h"
+#include "fvm/Boundary.h"
 #include "fvm/Medium.h"
 #include "fvm/Slots.h"
 #include "mesh/GhostedCells.h"
@@ -50,6 +51,7 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
   MatCreateVecs(L, &p, &s);
 
   const mesh::GhostedCells G(grid_);
+  const Boundary bnd(grid_);
   const mesh::Int3 st = grid_.ownedStart(), cnt = grid_.ownedCount();
   const double h[3] = {grid_.h(0), grid_.h(1), grid_.h(2)};
   const FlowBoundary &bc = asm_.boundary();
@@ -74,8 +76,9 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
         for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i, ++row) {
           const PetscInt lc = G.cellLocal(i, j, k);
           double v = med[lc * kMediumDof + kMassSource];
-          if (i == 0) v += bc.inletSuperficial(grid_.centre(1, j), grid_.centre(2, k)) / h[0];
-          if (i + 1 < nx) face[i] += w(lc, G.cellLocal(i + 1, j, k)) / h2;
+          if (bnd.pressureFace(0, -1, i) == Boundary::Face::Closed) // the inlet's known flux
+            v += bc.inletSuperficial(grid_.centre(1, j), grid_.centre(2, k)) / h[0];
+          if (bnd.pressureFace(0, 1, i) == Boundary::Face::Open) face[i] += w(lc, G.cellLocal(i + 1, j, k)) / h2;
           else {
             const double wo = w(lc, lc);
             v += 2 * wo * bc.outletPressure / h2;
@@ -138,14 +141,15 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
           const PetscInt c3[3] = {i, j, k}, lc = G.cellLocal(c3);
           const double pc = xl[slotIndex(lc, kSlotP)];
           for (int c = 0; c < 3; ++c) {
-            double u = 0.0;
-            if (c3[c] + 1 < G.N[c] || G.per[c]) {
+            double u = 0.0; // a closed face: known, 0
+            const Boundary::Face face = bnd.pressureFace(c, 1, c3[c]);
+            if (face == Boundary::Face::Open) {
               PetscInt q[3] = {i, j, k};
               ++q[c]; // periodic: the ghosted layout wraps
               const PetscInt lq = G.cellLocal(q);
               u = -w(lc, lq) * (xl[slotIndex(lq, kSlotP)] - pc) / h[c] / (0.5 * (n(lc) + n(lq)));
-            } else if (c == 0) {
-              u = w(lc, lc) * (pc - bc.outletPressure) / (0.5 * h[0]) / n(lc);
+            } else if (face == Boundary::Face::Pressure) {
+              u = w(lc, lc) * (pc - bc.outletPressure) / (0.5 * h[c]) / n(lc);
             }
             x[slotIndex(cell, c)] = u;
           }

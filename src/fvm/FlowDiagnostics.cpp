@@ -1,4 +1,5 @@
 #include "fvm/FlowDiagnostics.h"
+#include "fvm/Boundary.h"
 #include "fvm/Slots.h"
 #include "mesh/GhostedCells.h"
 #include <cmath>
@@ -30,9 +31,10 @@ namespace {
 // pointer arrays cost three dependent loads per value and an allocation each to set up.
 struct View : mesh::GhostedCells {
   const mesh::Grid &g;
+  const Boundary bnd;
   Vec sl = nullptr, ml = nullptr;
   const PetscScalar *x = nullptr, *m = nullptr;
-  View(const mesh::Grid &grid, const Medium &medium, Vec state) : mesh::GhostedCells(grid), g(grid) {
+  View(const mesh::Grid &grid, const Medium &medium, Vec state) : mesh::GhostedCells(grid), g(grid), bnd(grid) {
     DMGetLocalVector(g.dm(), &sl);
     DMGlobalToLocal(g.dm(), state, INSERT_VALUES, sl);
     ml = medium.ghosted();
@@ -57,12 +59,27 @@ struct View : mesh::GhostedCells {
   // Superficial flux density n u on the +d face of cell (i,j,k) (m/s).
   double faceFlux(const StaggeredAssembler &a, int d, PetscInt i, PetscInt j, PetscInt k) const {
     const PetscInt c[3] = {i, j, k};
-    if (d != 0 && !per[d] && (c[d] < 0 || c[d] >= N[d] - 1)) return 0.0; // walls
-    if (d == 0 && c[0] < 0) return a.boundary().inletSuperficial(g.centre(1, j), g.centre(2, k));
+    PetscInt f = c[d] + 1;
+    switch (bnd.normalFace(d, f)) {
+    case Boundary::Normal::Zero: return 0.0;
+    case Boundary::Normal::Inlet: return a.boundary().inletSuperficial(g.centre(1, j), g.centre(2, k));
+    case Boundary::Normal::Stored: break;
+    }
     PetscInt hi[3] = {i, j, k};
     hi[d] += 1;
     const double nf = 0.5 * (n(i, j, k) + n(hi[0], hi[1], hi[2]));
     return nf * u(d, i, j, k);
+  }
+  // Interstitial velocity d on face f (along d) of the cells (i, j, k) along d.
+  double faceVelocity(const StaggeredAssembler &a, int d, PetscInt i, PetscInt j, PetscInt k, PetscInt f) const {
+    switch (bnd.normalFace(d, f)) {
+    case Boundary::Normal::Zero: return 0.0;
+    case Boundary::Normal::Inlet: return a.inletVelocity(j, k, n(0, j, k));
+    case Boundary::Normal::Stored: break;
+    }
+    PetscInt q[3] = {i, j, k};
+    q[d] = f - 1;
+    return u(d, q[0], q[1], q[2]);
   }
 };
 } // namespace
@@ -142,20 +159,14 @@ void CellFields::fill(const StaggeredAssembler &asmb, const mesh::Grid &grid, co
   DMDAVecGetArray(dm1, pressure, &p);
   DMDAVecGetArray(dm1, porosity, &n);
   auto s = grid.ownedStart(), c = grid.ownedCount();
-  const auto N = grid.cells();
   for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
     for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
       for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
         const double nc = v.n(i, j, k);
         // Interstitial velocity at the centre: mean of the two face velocities.
-        const double uw = i == 0 ? asmb.inletVelocity(j, k, nc) : v.u(0, i - 1, j, k);
-        u[k][j][i][0] = 0.5 * (uw + v.u(0, i, j, k));
-        const double vs = (!v.per[1] && j == 0) ? 0.0 : v.u(1, i, j - 1, k);
-        const double vn = (!v.per[1] && j == N[1] - 1) ? 0.0 : v.u(1, i, j, k);
-        u[k][j][i][1] = 0.5 * (vs + vn);
-        const double wb = (!v.per[2] && k == 0) ? 0.0 : v.u(2, i, j, k - 1);
-        const double wt = (!v.per[2] && k == N[2] - 1) ? 0.0 : v.u(2, i, j, k);
-        u[k][j][i][2] = 0.5 * (wb + wt);
+        const PetscInt c3[3] = {i, j, k};
+        for (int d = 0; d < 3; ++d)
+          u[k][j][i][d] = 0.5 * (v.faceVelocity(asmb, d, i, j, k, c3[d]) + v.faceVelocity(asmb, d, i, j, k, c3[d] + 1));
         p[k][j][i] = v.u(3, i, j, k);
         n[k][j][i] = nc;
       }
