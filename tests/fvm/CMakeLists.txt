@@ -1,4 +1,4 @@
-foreach(t poiseuille porous_slab mms rank_independence transient preconditioner_choice interior_kernel darcy_start large_pages)
+foreach(t poiseuille porous_slab mms rank_independence transient preconditioner_choice interior_kernel darcy_start large_pages boundary)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE fibreperm_fvm)
 endforeach()
@@ -11,3 +11,4 @@ fibreperm_add_mpi_test(NAME fvm_preconditioner_choice COMMAND test_preconditione
 fibreperm_add_mpi_test(NAME fvm_interior_kernel COMMAND test_interior_kernel RANKS 1 2 3 LABELS fvm)
 fibreperm_add_mpi_test(NAME fvm_darcy_start COMMAND test_darcy_start RANKS 1 2 3 LABELS fvm)
 fibreperm_add_mpi_test(NAME fvm_large_pages COMMAND test_large_pages RANKS 1 2 LABELS fvm)
+fibreperm_add_mpi_test(NAME fvm_boundary COMMAND test_boundary RANKS 1 2 LABELS fvm)
