@@ -15,7 +15,10 @@
   * the homogeneous bed reproduces the closure's closed form through the solver to 1e-8;
   * the summary's Reynolds number is rho U d / mu;
   * Re = 100 with the default caps converges for both closures, and the homogeneous
-    bed meets each closure's closed form at that Re (inertia included) to 1e-6."""
+    bed meets each closure's closed form at that Re (inertia included) to 1e-6;
+  * beetstra: the homogeneous bed meets its closed form (creeping, U = 0.01 m/s,
+    Re = 100), the bundle is within 3 % of it, and the summary's closed form is the
+    paper's F at the fluid porosity."""
 import csv, math, os, sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
@@ -164,4 +167,25 @@ for cl in ("difelice", "fibre_array"):
     check(s is not None and s["converged"] and abs(s["reynolds_number"] - 100) < 1e-9,
           f"Re = 100, {cl}, default caps: converged (K/d^2 {s and s['dimensionless_permeability']:.5e})")
     homogeneous_bed(cl, "Re = 100 homogeneous bed (the closed form at that Re)", 1e-6, 8, *re100)
+
+# beetstra, the second sphere-bed closure: the homogeneous bed meets its closed form
+# n d^2 / (12 (1 - n) F) through the solver, creeping, at the default U and at Re = 100,
+# and the particle bundle lies within 3 % of it as difelice's does.
+for what, tol, extra in (("homogeneous bed, creeping", 1e-8, creeping + tight), ("homogeneous bed", 1e-8, tight),
+                         ("Re = 100 homogeneous bed", 1e-6, re100)):
+    homogeneous_bed("beetstra", what, tol, 8, *extra)
+s = run(2, "-drag_closure", "beetstra")
+if s:
+    r, c = s["dimensionless_permeability"], s["closure_dimensionless_permeability"]
+    nf, U, d = s["fluid_porosity"], 0.01, 80e-6
+    check(s["drag_closure"] == "beetstra" and abs(rel(r, c)) < 0.03,
+          f"beetstra n = 0.65 bundle: K/d^2 {r:.4e} vs its closed form {c:.4e} ({rel(r, c):+.2%}, within 3 %)")
+    # The summary's closed form is n d^2 / (12 (1 - n) F) at the fluid porosity, F from the paper's form.
+    p, re = 1 - nf, 1000 * U * d / 1e-3
+    F = (10 * p / nf ** 2 + nf ** 2 * (1 + 1.5 * math.sqrt(p)) + 0.413 * re / (24 * nf ** 2) *
+         (1 / nf + 3 * p * nf + 8.4 * re ** -0.343) / (1 + 10 ** (3 * p) * re ** (-(1 + 4 * p) / 2)))
+    kc = nf / (12 * p * F)
+    check(abs(rel(c, kc)) < 1e-9, f"beetstra closed form in the summary {c:.6e} = n/(12 (1 - n) F) = {kc:.6e}")
+else:
+    check(False, "permeability scene with -drag_closure beetstra")
 check.finish()

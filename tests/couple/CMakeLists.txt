@@ -1,4 +1,4 @@
-foreach(t voidfraction exchange uniform_bed moving_mass)
+foreach(t voidfraction exchange uniform_bed moving_mass closures)
   add_executable(test_couple_${t} test_${t}.cpp)
   target_link_libraries(test_couple_${t} PRIVATE fibreperm_couple)
 endforeach()
@@ -6,3 +6,4 @@ fibreperm_add_mpi_test(NAME couple_voidfraction COMMAND test_couple_voidfraction
 fibreperm_add_mpi_test(NAME couple_exchange COMMAND test_couple_exchange RANKS 1 2 3 LABELS couple TIMEOUT 60)
 fibreperm_add_mpi_test(NAME couple_uniform_bed COMMAND test_couple_uniform_bed RANKS 1 2 3 LABELS couple TIMEOUT 120)
 fibreperm_add_mpi_test(NAME couple_moving_mass COMMAND test_couple_moving_mass RANKS 1 2 3 LABELS couple TIMEOUT 120)
+fibreperm_add_mpi_test(NAME couple_closures COMMAND test_couple_closures RANKS 1 LABELS couple TIMEOUT 60)
