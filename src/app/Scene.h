@@ -43,6 +43,16 @@ struct SceneEntry {
   std::string name, what;
   SceneFactory make;
 };
+// A scene registers itself with one line in its source, in namespace app (LAMMPS-style):
+//   SCENE_STYLE(name, Class, "one-line description")
+// The build collects the style lines of the scene sources src/app/CMakeLists.txt lists
+// (generated app/SceneStyles.h, in that order), so a new scene is its source file and its
+// line in that list; -scene NAME picks it.
+#define SCENE_STYLE(name, Class, what)                                                                                 \
+  SceneEntry name##_scene() {                                                                                          \
+    return {#name, what, [] { return std::unique_ptr<Scene>(new Class); }};                                            \
+  }
+// Every registered scene, in the order of the scene sources.
 const std::vector<SceneEntry> &sceneCatalog();
 std::unique_ptr<Scene> makeScene(const std::string &name); // throws InputError listing the known scenes
 

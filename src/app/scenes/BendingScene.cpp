@@ -638,8 +638,6 @@ private:
 };
 
 } // namespace
-SceneEntry bendingScene() {
-  return {"bending", "fibre bundle, bottom ends clamped, transient coupled flow: tip displacement (seed Fig. 4-5)",
-          [] { return std::unique_ptr<Scene>(new BendingScene); }};
-}
+SCENE_STYLE(bending, BendingScene,
+            "fibre bundle, bottom ends clamped, transient coupled flow: tip displacement (seed Fig. 4-5)")
 } // namespace app

@@ -60,8 +60,5 @@ private:
 };
 
 } // namespace
-SceneEntry cantileverScene() {
-  return {"cantilever", "one fibre, base clamped, uniform lateral load; tip deflection vs beam theory",
-          [] { return std::unique_ptr<Scene>(new CantileverScene); }};
-}
+SCENE_STYLE(cantilever, CantileverScene, "one fibre, base clamped, uniform lateral load; tip deflection vs beam theory")
 } // namespace app

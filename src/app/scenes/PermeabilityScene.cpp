@@ -297,8 +297,6 @@ private:
 };
 
 } // namespace
-SceneEntry permeabilityScene() {
-  return {"permeability", "fibre bundle, both ends fixed, transverse flow: pressure drop and K (seed Fig. 2-3)",
-          [] { return std::unique_ptr<Scene>(new PermeabilityScene); }};
-}
+SCENE_STYLE(permeability, PermeabilityScene,
+            "fibre bundle, both ends fixed, transverse flow: pressure drop and K (seed Fig. 2-3)")
 } // namespace app

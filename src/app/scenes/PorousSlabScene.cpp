@@ -36,8 +36,5 @@ private:
 };
 
 } // namespace
-SceneEntry porousSlabScene() {
-  return {"porous_slab", "prescribed Darcy zone in a channel (fluid check, bench case C)",
-          [] { return std::unique_ptr<Scene>(new PorousSlabScene); }};
-}
+SCENE_STYLE(porous_slab, PorousSlabScene, "prescribed Darcy zone in a channel (fluid check, bench case C)")
 } // namespace app

@@ -57,8 +57,5 @@ private:
 };
 
 } // namespace
-SceneEntry tensionScene() {
-  return {"tension", "one fibre pulled at constant strain rate, no fluid (seed Fig. 1)",
-          [] { return std::unique_ptr<Scene>(new TensionScene); }};
-}
+SCENE_STYLE(tension, TensionScene, "one fibre pulled at constant strain rate, no fluid (seed Fig. 1)")
 } // namespace app
