@@ -70,9 +70,14 @@ PetscLogStage EffectSet::stage(const std::string &e) {
   auto it = stages_.find(e);
   if (it != stages_.end()) return it->second;
   PetscLogStage s;
-  PetscLogStageRegister(e.c_str(), &s);
+  PetscCallAbort(PETSC_COMM_WORLD, PetscLogStageRegister(e.c_str(), &s));
   stages_[e] = s;
   return s;
 }
+
+StageScope::StageScope(EffectSet &effects, const std::string &e) {
+  PetscCallAbort(PETSC_COMM_WORLD, PetscLogStagePush(effects.stage(e)));
+}
+StageScope::~StageScope() { PetscCallAbort(PETSC_COMM_WORLD, PetscLogStagePop()); }
 
 } // namespace app

@@ -38,4 +38,14 @@ private:
   std::map<std::string, PetscLogStage> stages_;
 };
 
+// An effect's log stage over one scope (-log_view): pushed on entry and popped on every
+// way out, an exception's included.
+class StageScope {
+public:
+  StageScope(EffectSet &effects, const std::string &e);
+  ~StageScope();
+  StageScope(const StageScope &) = delete;
+  StageScope &operator=(const StageScope &) = delete;
+};
+
 } // namespace app

@@ -1,4 +1,5 @@
 #include "app/scenes/ZoneFlow.h"
+#include "app/ChannelFluid.h"
 #include <cmath>
 
 namespace app {
@@ -10,18 +11,10 @@ void ZoneFlow::setup(RunContext &ctx) {
   if (thickness_ > Lx)
     throw InputError("the porous zone (" + fmt(thickness_) + " m thick) does not fit in -domain_size Lx = " + fmt(Lx) +
                      " m");
-  grid_ = std::make_unique<mesh::Grid>(ctx.comm, set_.grid, 4);
-  medium_ = std::make_unique<fvm::Medium>(*grid_);
-  fvm::FlowBoundary bc;
-  const double U = set_.inletVelocity;
-  bc.inletSuperficial = [U](double, double) { return U; };
-  solver_ = std::make_unique<fvm::FlowSolver>(*grid_, set_.fluid, bc, set_.solver);
+  buildChannelFluid(ctx.comm, set_, grid_, medium_, solver_);
   cells_ = std::make_unique<fvm::CellFields>(*grid_);
   buildMedium(ctx);
-  PetscLogStagePush(ctx.effects.stage("flow"));
-  solver_->prepare(*medium_);
-  PetscLogStagePop();
-  ctx.say("%s", preconditionerLines(*solver_).c_str());
+  prepareChannelFluid(ctx, *solver_, *medium_);
 }
 
 double ZoneFlow::zoneFraction(PetscInt i) const {
@@ -60,9 +53,10 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
     ctx.say("  picard %2d  residual %.3e  (%d linear iterations)  elapsed %.2f s  left ~%s\n", it, res, lin, el,
             eta.c_str());
   });
-  PetscLogStagePush(ctx.effects.stage("flow"));
-  auto rep = solver_->solveSteady(*medium_);
-  PetscLogStagePop();
+  const fvm::SolveReport rep = [&] {
+    StageScope stage(ctx.effects, "flow");
+    return solver_->solveSteady(*medium_);
+  }();
   solver_->setMonitor(nullptr); // it refers to this call's history and counters
   if (rep.darcyStartIterations >= 0)
     ctx.say("  started from the medium's Darcy state (%d pressure iterations; -flow_start)\n", rep.darcyStartIterations);
@@ -73,38 +67,8 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
     failure = rep.reason;
     return false;
   }
-  // Pressure drop across the zone: plane means interpolated to its two faces.
-  auto pm = fvm::planeMeanPressure(*grid_, solver_->state());
-  const double Lx = set_.grid.length[0], h = grid_->h(0);
-  // Each face value is extrapolated from the clear fluid on its own side (p is
-  // linear there), so the zone's steep gradient never leaks into the estimate.
-  const int nx = (int)pm.size();
-  const double xa = 0.5 * (Lx - thickness_), xb = 0.5 * (Lx + thickness_);
-  auto centre = [&](int i) { return (i + 0.5) * h; };
-  auto line = [&](double x0, double p0, double x1, double p1, double x) { return p0 + (p1 - p0) * (x - x0) / (x1 - x0); };
-  // Clear planes: no solid anywhere in them (a coupling filter may spread the
-  // bundle's solid a block beyond its faces).
-  std::vector<double> solid(nx, 0.0);
-  {
-    const double hx = grid_->h(0);
-    medium_->forEachCell([&](double x, double, double, PetscScalar *v) {
-      solid[(int)std::floor(x / hx)] = std::max(solid[(int)std::floor(x / hx)], 1.0 - v[fvm::kN]);
-    });
-    MPI_Allreduce(MPI_IN_PLACE, solid.data(), nx, MPI_DOUBLE, MPI_MAX, ctx.comm);
-  }
-  auto clear = [&](int i) { return solid[i] < 1e-12; };
-  double pa, pb;
-  int iu = (int)std::floor(xa / h + 1e-9) - 1; // last cell fully upstream, and clear
-  while (iu >= 0 && !clear(iu)) --iu;
-  if (iu < 0) pa = fvm::inletPressure(pm);           // zone starts at the inlet
-  else if (iu == 0) pa = line(-0.0, fvm::inletPressure(pm), centre(0), pm[0], xa);
-  else pa = line(centre(iu - 1), pm[iu - 1], centre(iu), pm[iu], xa);
- int id = (int)std::ceil(xb / h - 1e-9); // first cell fully downstream, and clear
-  while (id < nx && !clear(id)) ++id;
-  if (id >= nx) pb = 0.0;                        // zone ends at the outlet, p = 0 there
-  else if (id == nx - 1) pb = line(centre(id), pm[id], Lx, 0.0, xb);
-  else pb = line(centre(id), pm[id], centre(id + 1), pm[id + 1], xb);
-  const double dp = pa - pb;
+  const std::vector<double> pm = fvm::planeMeanPressure(*grid_, solver_->state());
+  const double dp = pressureDrop(ctx.comm, pm);
   const double div = fvm::maxDivergence(solver_->assembler(), *grid_, *medium_, solver_->state());
   writeFluidFields(ctx.comm, ctx.out.path(), *grid_, *solver_, *medium_, *cells_);
   summary.set("pressure_drop_Pa", dp)
@@ -121,6 +85,40 @@ bool ZoneFlow::run(RunContext &ctx, Json &summary, std::string &failure) {
   results(summary, dp);
   finishRun(ctx, summary, dp);
   return true;
+}
+
+// Pressure drop across the zone: plane means interpolated to its two faces (collective).
+double ZoneFlow::pressureDrop(MPI_Comm comm, const std::vector<double> &pm) const {
+  const double Lx = set_.grid.length[0], h = grid_->h(0);
+  // Each face value is extrapolated from the clear fluid on its own side (p is
+  // linear there), so the zone's steep gradient never leaks into the estimate.
+  const int nx = (int)pm.size();
+  const double xa = 0.5 * (Lx - thickness_), xb = 0.5 * (Lx + thickness_);
+  auto centre = [&](int i) { return (i + 0.5) * h; };
+  auto line = [&](double x0, double p0, double x1, double p1, double x) { return p0 + (p1 - p0) * (x - x0) / (x1 - x0); };
+  // Clear planes: no solid anywhere in them (a coupling filter may spread the
+  // bundle's solid a block beyond its faces).
+  std::vector<double> solid(nx, 0.0);
+  {
+    const double hx = grid_->h(0);
+    medium_->forEachCell([&](double x, double, double, PetscScalar *v) {
+      solid[(int)std::floor(x / hx)] = std::max(solid[(int)std::floor(x / hx)], 1.0 - v[fvm::kN]);
+    });
+    MPI_Allreduce(MPI_IN_PLACE, solid.data(), nx, MPI_DOUBLE, MPI_MAX, comm);
+  }
+  auto clear = [&](int i) { return solid[i] < 1e-12; };
+  double pa, pb;
+  int iu = (int)std::floor(xa / h + 1e-9) - 1; // last cell fully upstream, and clear
+  while (iu >= 0 && !clear(iu)) --iu;
+  if (iu < 0) pa = fvm::inletPressure(pm);           // zone starts at the inlet
+  else if (iu == 0) pa = line(-0.0, fvm::inletPressure(pm), centre(0), pm[0], xa);
+  else pa = line(centre(iu - 1), pm[iu - 1], centre(iu), pm[iu], xa);
+  int id = (int)std::ceil(xb / h - 1e-9); // first cell fully downstream, and clear
+  while (id < nx && !clear(id)) ++id;
+  if (id >= nx) pb = 0.0;                        // zone ends at the outlet, p = 0 there
+  else if (id == nx - 1) pb = line(centre(id), pm[id], Lx, 0.0, xb);
+  else pb = line(centre(id), pm[id], centre(id + 1), pm[id + 1], xb);
+  return pa - pb;
 }
 
 } // namespace app

@@ -27,6 +27,9 @@ protected:
   virtual void buildMedium(RunContext &ctx);
   // Fraction of cell i's x-extent inside the zone [Lx/2 - T/2, Lx/2 + T/2].
   double zoneFraction(PetscInt i) const;
+  // The pressure drop across the zone after the solve, from the plane means pm of the
+  // pressure in the clear fluid on each side (collective).
+  double pressureDrop(MPI_Comm comm, const std::vector<double> &pm) const;
   // After the solve: extra output and summary keys (particle scenes add theirs).
   virtual void finishRun(RunContext &ctx, Json &summary, double dp) {}
   FluidSetup set_;
