@@ -21,7 +21,7 @@ foreach(src ${scene_sources})
 endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/app/SceneStyles.h CONTENT "${scene_styles}")
 add_library(fibreperm_app AccuracyPreset.cpp Options.cpp Effects.cpp Output.cpp ParticleOutput.cpp SeriesOutput.cpp Scene.cpp FluidOptions.cpp
-            DemOptions.cpp BundleOptions.cpp ChannelFluid.cpp scenes/ZoneFlow.cpp scenes/TensionTest.cpp scenes/CantileverTest.cpp
+            DemOptions.cpp BundleOptions.cpp ChannelFluid.cpp scenes/ZoneFlow.cpp scenes/FibreTest.cpp scenes/TensionTest.cpp scenes/CantileverTest.cpp
             scenes/BendingSteps.cpp scenes/BendingResults.cpp
             ${scene_sources})
 target_include_directories(fibreperm_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -1,37 +1,28 @@
 // cantilever: one fibre, base clamped, uniform lateral load per length, no fluid.
-#include "app/DemOptions.h"
-#include "app/Scene.h"
 #include "app/scenes/CantileverTest.h"
+#include "app/scenes/FibreTestScene.h"
 
 namespace app {
 namespace {
 
-class CantileverScene : public Scene {
+class CantileverScene : public FibreTestScene<CantileverParams> {
 public:
   std::vector<std::string> defaultEffects() const override { return {"motion", "bonds", "damping"}; }
   std::vector<std::string> supportedEffects() const override { return {"motion", "bonds", "damping"}; }
   std::vector<std::string> requiredEffects() const override { return {"motion", "bonds", "damping"}; }
-  std::vector<int> grid() const override { return {}; }
   void readOptions(OptionReader &opt) override {
-    fibre_.read(opt, 1.6e-3, "1.6 mm");
-    opt.group("cantilever scene");
+    readFibre(opt, "cantilever scene");
     p_.loadPerLength = opt.real("-load_per_length", 1e-4, "N/m", "uniform lateral load q along +x", 0.0, 1e300, true);
     p_.clampedSpheres = opt.integer("-cantilever_clamped_spheres", 1, "spheres clamped at the base", 1);
     p_.tolerance = opt.real("-cantilever_tolerance", 1e-6, "", "equilibrium: unbalanced force over load", 0.0, 1.0, true);
     p_.maxSteps = opt.integer("-cantilever_max_steps", 20000000, "step cap to reach equilibrium", 1);
     p_.dampingCoefficient = readDampingCoefficient(opt);
   }
-  void setup(RunContext &ctx) override {
-    fibre_.applyEffects(ctx.effects);
-    p_.fibre = fibre_.fibre;
-    p_.bond = fibre_.bond;
-    p_.dt = fibre_.dt;
-    p_.dtSafety = fibre_.dtSafety;
-  }
   bool run(RunContext &ctx, Json &s, std::string &failure) override {
-    PetscLogStagePush(ctx.effects.stage("bonds"));
-    app::CantileverResult r = app::runCantilever(ctx.comm, p_);
-    PetscLogStagePop();
+    const CantileverResult r = [&] {
+      StageScope stage(ctx.effects, "bonds");
+      return runCantilever(ctx.comm, p_);
+    }();
     ctx.say("  DEM time step %.4g s (critical %.4g s), %ld steps\n", r.dt, r.criticalDt, r.steps);
     if (!r.converged) {
       failure = "cantilever did not reach static equilibrium within -cantilever_max_steps " +
@@ -47,16 +38,10 @@ public:
         .set("youngs_modulus_Pa", r.E)
         .set("second_moment_m4", r.I)
         .set("bending_stiffness_N_m2", r.E * r.I)
-        .set("load_per_length_N_per_m", r.loadPerLength)
-        .set("steps", (int)r.steps)
-        .set("dem_dt_s", r.dt)
-        .set("critical_dt_s", r.criticalDt);
+        .set("load_per_length_N_per_m", r.loadPerLength);
+    demSummary(s, r);
     return true;
   }
-
-private:
-  FibreSetup fibre_;
-  app::CantileverParams p_;
 };
 
 } // namespace

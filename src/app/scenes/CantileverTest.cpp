@@ -9,14 +9,12 @@ namespace app {
 using namespace dem; // the drivers speak the DEM's types
 
 CantileverResult runCantilever(MPI_Comm comm, const CantileverParams &p) {
-  int size;
-  MPI_Comm_size(comm, &size);
   CantileverResult res;
   const FibreSpec &f = p.fibre;
-  const int n = spheresPerFibre(f);
-  const int c = std::max(1, p.clampedSpheres);
+  const FibreChain chain = fibreChain(comm, p, p.clampedSpheres);
+  const int n = chain.spheres, c = chain.held;
   if (n < c + 2) throw std::invalid_argument("cantilever: fibre too short for its clamp");
-  const double d = f.diameter, s = chainSpacing(f), lambda = p.bond.radiusRatio;
+  const double d = chain.d, s = chain.spacing, lambda = chain.lambda;
   res.length = (n - c) * s;
   res.E = p.bond.normalStiffness * s * std::pow(lambda, 4);
   res.I = M_PI * std::pow(d, 4) / 64;
@@ -38,14 +36,8 @@ CantileverResult runCantilever(MPI_Comm comm, const CantileverParams &p) {
 
   const double zTop = (n - 1) * s + 3 * d;
   const mesh::Vec3 box{4 * d + 2 * res.beamTheoryDeflection, 4 * d, zTop};
-  auto dec = mesh::Decomposition::balanced(comm, box, {false, false, false}, {4, 4, std::max(n, 4 * size)}, {1, 1, size});
-  DemConfig cfg;
-  cfg.bonds = true;
-  cfg.damping = true;
-  cfg.dampingCoefficient = p.dampingCoefficient;
-  cfg.bond = p.bond;
-  cfg.dtSafety = p.dtSafety;
-  DemSystem sys(dec, cfg);
+  const mesh::Decomposition dec = chain.decomposition(comm, box); // the system keeps a reference
+  DemSystem sys(dec, fibreTestConfig(p));
   FibreSpec fs = f;
   fs.ends = EndCondition::BottomFixed;
   fs.clampedSpheres = c;

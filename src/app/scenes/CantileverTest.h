@@ -10,23 +10,17 @@
 //   bending by k_bn pi R^4/4 per relative rotation, over a length L_b, so the
 //   chain's bending stiffness is E I = k_bn L_b pi R^4 / 4: with the fibre's
 //   I = pi d^4/64, E = k_bn L_b lambda^4 (lambda = 1: E = k_bn L_b).
-#include "dem/FibreBuilder.h"
-#include "dem/Params.h"
-#include <mpi.h>
+#include "app/scenes/FibreTest.h"
 
 namespace app {
 
 // The largest beam-theory tip deflection over L the cantilever accepts.
 constexpr double kMaxCantileverDeflection = 0.1;
 
-struct CantileverParams {
-  dem::FibreSpec fibre;             // fibre.ends ignored (bottom clamped)
-  dem::BondParams bond;
+struct CantileverParams : FibreTestParams { // fibre.ends ignored (bottom clamped)
   int clampedSpheres = 1;
   double loadPerLength = 0;    // q, N/m; <= 0: load giving a beam-theory tip deflection of 1 % of L
   bool uniformLumping = false;
-  double dampingCoefficient = 0.7;
-  double dt = 0, dtSafety = 0.2;
   double tolerance = 1e-6;     // max unbalanced force over the per-sphere load, and kinetic over external work
   long maxSteps = 20000000;
   int checkEvery = 200;

@@ -1,36 +1,27 @@
 // tension (seed Fig. 1): one fibre pulled apart at a constant strain rate, no fluid.
-#include "app/DemOptions.h"
-#include "app/Scene.h"
+#include "app/scenes/FibreTestScene.h"
 #include "app/scenes/TensionTest.h"
+#include <cmath>
 
 namespace app {
 namespace {
 
-class TensionScene : public Scene {
+class TensionScene : public FibreTestScene<TensionParams> {
 public:
   std::vector<std::string> defaultEffects() const override { return {"motion", "bonds", "breakage", "damping"}; }
   std::vector<std::string> supportedEffects() const override { return {"motion", "bonds", "breakage", "damping"}; }
   std::vector<std::string> requiredEffects() const override { return {"motion", "bonds"}; }
-  std::vector<int> grid() const override { return {}; }
   void readOptions(OptionReader &opt) override {
-    fibre_.read(opt, 1.6e-3, "1.6 mm");
-    opt.group("tension scene");
+    readFibre(opt, "tension scene");
     p_.strainRate = opt.real("-tension_strain_rate", 0.0, "1/s", "pull rate; 0: quasi-static (200 axial wave transits to break)", 0.0);
     p_.gripSpheres = opt.integer("-tension_grip_spheres", 1, "spheres held at each end", 1);
     p_.dampingCoefficient = readDampingCoefficient(opt);
   }
-  void setup(RunContext &ctx) override {
-    fibre_.applyEffects(ctx.effects);
-    p_.fibre = fibre_.fibre;
-    p_.bond = fibre_.bond;
-    p_.dt = fibre_.dt;
-    p_.dtSafety = fibre_.dtSafety;
-    p_.damping = ctx.effects.has("damping");
-  }
-  bool run(RunContext &ctx, Json &s, std::string &failure) override {
-    PetscLogStagePush(ctx.effects.stage("bonds"));
-    app::TensionResult r = app::runTension(ctx.comm, p_);
-    PetscLogStagePop();
+  bool run(RunContext &ctx, Json &s, std::string &) override {
+    const TensionResult r = [&] {
+      StageScope stage(ctx.effects, "bonds");
+      return runTension(ctx.comm, p_);
+    }();
     ctx.say("  DEM time step %.4g s (critical %.4g s), strain rate %.4g 1/s, %ld steps\n", r.dt, r.criticalDt,
             r.strainRate, r.steps);
     History h(ctx.comm, ctx.out.file("history.csv"), {"strain", "stress_Pa"});
@@ -43,17 +34,11 @@ public:
         .set("expected_modulus_Pa", r.expectedModulus)
         .set("modulus_relative_error", r.youngsModulus / r.expectedModulus - 1)
         .set("stress_after_break_Pa", r.stressAfterBreak)
-        .set("gauge_length_m", r.gaugeLength)
-        .set("steps", (int)r.steps)
-        .set("dem_dt_s", r.dt)
-        .set("critical_dt_s", r.criticalDt)
-        .set("strain_rate_per_s", r.strainRate);
+        .set("gauge_length_m", r.gaugeLength);
+    demSummary(s, r);
+    s.set("strain_rate_per_s", r.strainRate);
     return true;
   }
-
-private:
-  FibreSetup fibre_;
-  app::TensionParams p_;
 };
 
 } // namespace

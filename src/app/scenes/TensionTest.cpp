@@ -10,14 +10,12 @@ namespace app {
 using namespace dem; // the drivers speak the DEM's types
 
 TensionResult runTension(MPI_Comm comm, const TensionParams &p) {
-  int size;
-  MPI_Comm_size(comm, &size);
   TensionResult res;
   const FibreSpec &f = p.fibre;
-  const int n = spheresPerFibre(f);
-  const int g = std::max(1, p.gripSpheres);
+  const FibreChain chain = fibreChain(comm, p, p.gripSpheres);
+  const int n = chain.spheres, g = chain.held;
   if (n < 2 * g + 1) throw std::invalid_argument("tension test: fibre too short for its grips");
-  const double d = f.diameter, s = chainSpacing(f), lambda = p.bond.radiusRatio;
+  const double d = chain.d, s = chain.spacing, lambda = chain.lambda;
   res.gaugeLength = (n - 2 * g + 1) * s;
   res.area = M_PI * d * d / 4;
   res.expectedModulus = p.bond.normalStiffness * s * lambda * lambda;
@@ -36,14 +34,9 @@ TensionResult runTension(MPI_Comm comm, const TensionParams &p) {
 
   const double zTop = (n - 1) * s * (1 + 2 * maxStrain) + 2 * d;
   const mesh::Vec3 box{4 * d, 4 * d, zTop};
-  auto dec = mesh::Decomposition::balanced(comm, box, {false, false, false}, {4, 4, std::max(n, 4 * size)}, {1, 1, size});
-  DemConfig cfg;
-  cfg.bonds = true;
+  DemConfig cfg = fibreTestConfig(p);
   cfg.breakage = true;
-  cfg.damping = p.damping;
-  cfg.dampingCoefficient = p.dampingCoefficient;
-  cfg.bond = p.bond;
-  cfg.dtSafety = p.dtSafety;
+  const mesh::Decomposition dec = chain.decomposition(comm, box); // the system keeps a reference
   DemSystem sys(dec, cfg);
   FibreSpec fs = f;
   fs.ends = EndCondition::Free;

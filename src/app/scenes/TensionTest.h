@@ -7,9 +7,7 @@
 // A bond of radius R = lambda r is a spring k_bn pi R^2 per length L_b, so over the
 // fibre section the chain's modulus is E = k_bn L_b lambda^2, and it fails brittle
 // when the bond stress F / (pi R^2) reaches sigma_t: at a fibre stress sigma_t lambda^2.
-#include "dem/FibreBuilder.h"
-#include "dem/Params.h"
-#include <mpi.h>
+#include "app/scenes/FibreTest.h"
 #include <vector>
 
 namespace app {
@@ -17,18 +15,12 @@ namespace app {
 // The fewest DEM steps a pull may take to the break strain (the curve is sampled on them).
 constexpr double kMinStepsToBreak = 100;
 
-struct TensionParams {
-  dem::FibreSpec fibre;          // geometry and density (fibre.ends is ignored)
-  dem::BondParams bond;          // stiffness, lambda, strengths
+struct TensionParams : FibreTestParams {
   double strainRate = 0;    // 1/s; <= 0: quasi-static auto (break after ~transitsToBreak axial wave transits)
   double transitsToBreak = 200;
   double maxStrain = 0;     // stop if unbroken; <= 0: 3x the expected break strain (0.01 if unbreakable)
   double postBreakStrain = 0.25; // keep pulling for this fraction of the break strain after failure
   int gripSpheres = 1;      // spheres held at each end
-  bool damping = true;      // local damping (quasi-static pull)
-  double dampingCoefficient = 0.7;
-  double dt = 0;            // <= 0: dtSafety * critical
-  double dtSafety = 0.2;
   int samples = 400;        // stress-strain samples up to the expected break strain
 };
 
