@@ -18,10 +18,4 @@ double Beetstra::coefficient(double d, double n, double slip, double rho, double
   return 3 * M_PI * mu * d * n * dimensionlessDrag(n, re);
 }
 
-DragCoefficients BeetstraClosure::perLength(double n, double slipT, double slipA) const {
-  const double slip = std::sqrt(slipT * slipT + slipA * slipA);
-  const double c = Beetstra::coefficient(p_.diameter, n, slip, p_.density, p_.viscosity) / p_.diameter;
-  return {c, c};
-}
-
 } // namespace couple

@@ -15,7 +15,7 @@ DRAG_CLOSURE_STYLE(beetstra, BeetstraClosure,
 // form 10 phi/n^2 at high phi; the fit covers phi 0.1-0.6 and Re up to 1000. On a fibre it
 // is, as difelice, a chain of touching spheres: one sphere's drag per d of fibre, so
 // c = 3 pi mu n F per metre. Isotropic.
-#include "couple/closures/DragClosure.h"
+#include "couple/closures/SphereBed.h"
 
 namespace couple {
 
@@ -26,14 +26,7 @@ struct Beetstra {
   static double coefficient(double d, double n, double slip, double rho, double mu);
 };
 
-class BeetstraClosure : public DragClosure {
-public:
-  explicit BeetstraClosure(const DragClosureParams &p) : p_(p) {}
-  DragCoefficients perLength(double n, double slipT, double slipA) const override;
-
-private:
-  DragClosureParams p_;
-};
+using BeetstraClosure = SphereBedClosure<Beetstra>;
 
 } // namespace couple
 #endif

@@ -19,10 +19,4 @@ double DiFelice::coefficient(double d, double n, double slip, double rho, double
   return 0.125 * cdSlip * rho * M_PI * d * d * n * n * std::pow(n, -chi);
 }
 
-DragCoefficients DiFeliceClosure::perLength(double n, double slipT, double slipA) const {
-  const double slip = std::sqrt(slipT * slipT + slipA * slipA);
-  const double c = DiFelice::coefficient(p_.diameter, n, slip, p_.density, p_.viscosity) / p_.diameter;
-  return {c, c};
-}
-
 } // namespace couple

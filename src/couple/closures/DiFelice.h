@@ -11,7 +11,7 @@ DRAG_CLOSURE_STYLE(difelice, DiFeliceClosure,
 // On a fibre it is the seed's chain of touching spheres: one sphere's drag per d of
 // fibre, so c = F/(|w| d) per metre whatever the sphere spacing (with touching
 // spheres each sphere gets exactly the seed's sphere drag). Isotropic.
-#include "couple/closures/DragClosure.h"
+#include "couple/closures/SphereBed.h"
 
 namespace couple {
 
@@ -21,14 +21,7 @@ struct DiFelice {
   static double coefficient(double d, double n, double slip, double rho, double mu);
 };
 
-class DiFeliceClosure : public DragClosure {
-public:
-  explicit DiFeliceClosure(const DragClosureParams &p) : p_(p) {}
-  DragCoefficients perLength(double n, double slipT, double slipA) const override;
-
-private:
-  DragClosureParams p_;
-};
+using DiFeliceClosure = SphereBedClosure<DiFelice>;
 
 } // namespace couple
 #endif
