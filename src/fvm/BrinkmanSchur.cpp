@@ -1,7 +1,9 @@
 #include "fvm/BrinkmanSchur.h"
 #include "fvm/Boundary.h"
-#include "fvm/FlowSolver.h"
+#include "fvm/FlowPreconditioners.h"
+#include "fvm/HypreDefaults.h"
 #include "sys/LargePages.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <stdexcept>
 #include <vector>
@@ -12,16 +14,24 @@ BrinkmanSchur::BrinkmanSchur(const mesh::Grid &grid, const FluidProperties &flui
     : grid_(grid), fluid_(fluid), eps_(fluid.viscosity / (grid.spec().length[0] * grid.spec().length[0])),
       pfmgContrast_(pfmgContrast) {
   dm1_ = grid.createCompatible(1);
-  DMDASetInterpolationType(dm1_, DMDA_Q0); // cell-centred hierarchy for geometric MG
-  DMSetMatType(dm1_, MATAIJ);
-  DMCreateGlobalVector(dm1_, &diag_);
-  VecDuplicate(diag_, &tmp_);
-  VecDuplicate(diag_, &scale_);
-  VecDuplicate(diag_, &unscaled_);
-  KSPCreate(grid.decomposition().comm(), &inner_);
-  KSPSetOptionsPrefix(inner_, "pressure_");
-  KSPSetType(inner_, KSPPREONLY);
+  const PetscErrorCode ierr = create();
+  if (ierr) release(); // a constructor that throws runs no destructor
+  sys::petscCheck(ierr, "fvm::BrinkmanSchur");
+}
+
+PetscErrorCode BrinkmanSchur::create() {
+  PetscFunctionBeginUser;
+  PetscCall(DMDASetInterpolationType(dm1_, DMDA_Q0)); // cell-centred hierarchy for geometric MG
+  PetscCall(DMSetMatType(dm1_, MATAIJ));
+  PetscCall(DMCreateGlobalVector(dm1_, &diag_));
+  PetscCall(VecDuplicate(diag_, &tmp_));
+  PetscCall(VecDuplicate(diag_, &scale_));
+  PetscCall(VecDuplicate(diag_, &unscaled_));
+  PetscCall(KSPCreate(grid_.decomposition().comm(), &inner_));
+  PetscCall(KSPSetOptionsPrefix(inner_, "pressure_"));
+  PetscCall(KSPSetType(inner_, KSPPREONLY));
   // L and the inner PC are made at the first update, which knows L's coefficients.
+  PetscFunctionReturn(0);
 }
 
 bool BrinkmanSchur::anyPeriodic() const {
@@ -39,57 +49,64 @@ void BrinkmanSchur::chooseInnerPreconditioner(double contrast) {
   contrast_ = contrast;
   char type[64] = "";
   PetscBool given = PETSC_FALSE;
-  PetscOptionsGetString(nullptr, nullptr, "-pressure_pc_type", type, sizeof type, &given);
+  sys::petscCheck(PetscOptionsGetString(nullptr, nullptr, "-pressure_pc_type", type, sizeof type, &given),
+                  "fvm::BrinkmanSchur");
   if (given) innerPc_ = type;
   else innerPc_ = structuredAllowed_ && !anyPeriodic() && pfmgContrast_ > 0 && contrast < pfmgContrast_ ? PCPFMG : PCHYPRE;
   if (innerPc_ == PCPFMG && anyPeriodic())
     throw std::invalid_argument("-pressure_pc_type pfmg: hypre's structured matrix (PETSc 3.18) has no periodic "
                                 "boundaries; use it with slip or wall sides only");
+  sys::petscCheck(createInner(), "fvm::BrinkmanSchur");
+}
+
+// L's storage for the chosen inner PC, and the inner solve's options.
+PetscErrorCode BrinkmanSchur::createInner() {
   MPI_Comm comm = grid_.decomposition().comm();
   PetscInt nloc;
-  VecGetLocalSize(diag_, &nloc);
+  PC pc;
+  PetscBool isMG;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetLocalSize(diag_, &nloc));
   if (innerPc_ == PCPFMG) {
     // A star-stencil twin of dm1_ (same ownership, so the same vectors) carries the matrix.
     const PetscInt *own[3];
     PetscInt procs[3];
-    DMDAGetOwnershipRanges(dm1_, &own[0], &own[1], &own[2]);
-    DMDAGetInfo(dm1_, nullptr, nullptr, nullptr, nullptr, &procs[0], &procs[1], &procs[2], nullptr, nullptr, nullptr,
-                nullptr, nullptr, nullptr);
+    PetscCall(DMDAGetOwnershipRanges(dm1_, &own[0], &own[1], &own[2]));
+    PetscCall(DMDAGetInfo(dm1_, nullptr, nullptr, nullptr, nullptr, &procs[0], &procs[1], &procs[2], nullptr, nullptr,
+                          nullptr, nullptr, nullptr, nullptr));
     const auto N = grid_.cells();
-    DMDACreate3d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DMDA_STENCIL_STAR, N[0], N[1], N[2],
-                 procs[0], procs[1], procs[2], 1, 1, own[0], own[1], own[2], &dmStar_);
-    DMSetUp(dmStar_);
-    DMSetMatType(dmStar_, MATHYPRESTRUCT);
-    DMCreateMatrix(dmStar_, &L_);
+    PetscCall(DMDACreate3d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DMDA_STENCIL_STAR, N[0], N[1],
+                           N[2], procs[0], procs[1], procs[2], 1, 1, own[0], own[1], own[2], &dmStar_));
+    PetscCall(DMSetUp(dmStar_));
+    PetscCall(DMSetMatType(dmStar_, MATHYPRESTRUCT));
+    PetscCall(DMCreateMatrix(dmStar_, &L_));
   } else {
     // A 7-point operator, filled from CSR rows (exactly its pattern; DMCreateMatrix on
     // the BOX-stencil layout would reserve 27 per row).
-    MatCreate(comm, &L_);
-    MatSetSizes(L_, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE);
-    MatSetType(L_, MATAIJ);
+    PetscCall(MatCreate(comm, &L_));
+    PetscCall(MatSetSizes(L_, nloc, nloc, PETSC_DETERMINE, PETSC_DETERMINE));
+    PetscCall(MatSetType(L_, MATAIJ));
   }
-  PC pc;
-  KSPGetPC(inner_, &pc);
-  PCSetType(pc, innerPc_.c_str());
-  OptionDefaults defaults; // in the database only while inner_ reads them
-  defaults.setHypre("-pressure_", innerPc_);
-  // Symmetric red/black Gauss-Seidel: the same cycle count as weighted Jacobi here and
-  // half its set-up (PETSc's PFMG default is Jacobi).
-  if (innerPc_ == PCPFMG) defaults.set("-pressure_pc_pfmg_relax_type", "symmetric-red/black-gauss-seidel");
-  KSPSetFromOptions(inner_);
-  PetscBool isMG;
-  PetscObjectTypeCompare((PetscObject)pc, PCMG, &isMG);
-  if (isMG) buildHierarchy(pc);
+  PetscCall(KSPGetPC(inner_, &pc));
+  PetscCall(PCSetType(pc, innerPc_.c_str()));
+  {
+    const HypreDefaults defaults("-pressure_", innerPc_); // in the database only while inner_ reads them
+    PetscCall(KSPSetFromOptions(inner_));
+  }
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCMG, &isMG));
+  if (isMG) PetscCall(buildHierarchy(pc));
+  PetscFunctionReturn(0);
 }
 
 // Geometric multigrid for L: cell-centred halving (PETSc 3.18's DMDA coarsening is
 // vertex-based), piecewise-constant prolongation, Galerkin coarse operators. The
 // coarse DMDAs get PETSc's own split, so any rank layout works; columns are mapped
 // through the coarse grid's AO.
-void BrinkmanSchur::buildHierarchy(PC pc) {
+PetscErrorCode BrinkmanSchur::buildHierarchy(PC pc) {
   PetscInt levels;
-  PCMGGetLevels(pc, &levels);
-  if (levels < 2) return;
+  PetscFunctionBeginUser;
+  PetscCall(PCMGGetLevels(pc, &levels));
+  if (levels < 2) PetscFunctionReturn(0);
   MPI_Comm comm = grid_.decomposition().comm();
   mesh::Int3 fine = grid_.cells();
   DM fineDM = dm1_;
@@ -98,42 +115,45 @@ void BrinkmanSchur::buildHierarchy(PC pc) {
     DMBoundaryType bt[3];
     for (int d = 0; d < 3; ++d) bt[d] = grid_.periodic(d) ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE;
     DM cdm;
-    DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_STAR, coarse[0], coarse[1], coarse[2], PETSC_DECIDE,
-                 PETSC_DECIDE, PETSC_DECIDE, 1, 1, nullptr, nullptr, nullptr, &cdm);
-    DMSetUp(cdm);
+    PetscCall(DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_STAR, coarse[0], coarse[1], coarse[2],
+                           PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE, 1, 1, nullptr, nullptr, nullptr, &cdm));
+    PetscCall(DMSetUp(cdm));
     PetscInt xs, ys, zs, xm, ym, zm;
-    DMDAGetCorners(fineDM, &xs, &ys, &zs, &xm, &ym, &zm);
+    PetscCall(DMDAGetCorners(fineDM, &xs, &ys, &zs, &xm, &ym, &zm));
     std::vector<PetscInt> cols;
     cols.reserve((size_t)xm * ym * zm);
     for (PetscInt k = zs; k < zs + zm; ++k)
       for (PetscInt j = ys; j < ys + ym; ++j)
         for (PetscInt i = xs; i < xs + xm; ++i) cols.push_back(i / 2 + coarse[0] * (j / 2 + coarse[1] * (k / 2)));
     AO ao;
-    DMDAGetAO(cdm, &ao);
-    AOApplicationToPetsc(ao, (PetscInt)cols.size(), cols.data());
+    PetscCall(DMDAGetAO(cdm, &ao));
+    PetscCall(AOApplicationToPetsc(ao, (PetscInt)cols.size(), cols.data()));
     Vec cv;
-    DMCreateGlobalVector(cdm, &cv);
+    PetscCall(DMCreateGlobalVector(cdm, &cv));
     PetscInt nc;
-    VecGetLocalSize(cv, &nc);
-    VecDestroy(&cv);
+    PetscCall(VecGetLocalSize(cv, &nc));
+    PetscCall(VecDestroy(&cv));
     Mat P;
-    MatCreateAIJ(comm, (PetscInt)cols.size(), nc, PETSC_DETERMINE, PETSC_DETERMINE, 1, nullptr, 1, nullptr, &P);
+    PetscCall(MatCreateAIJ(comm, (PetscInt)cols.size(), nc, PETSC_DETERMINE, PETSC_DETERMINE, 1, nullptr, 1, nullptr, &P));
     PetscInt r0;
-    MatGetOwnershipRange(P, &r0, nullptr);
-    for (size_t r = 0; r < cols.size(); ++r) MatSetValue(P, r0 + (PetscInt)r, cols[r], 1.0, INSERT_VALUES);
-    MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY);
-    MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY);
-    PCMGSetInterpolation(pc, l, P);
-    MatDestroy(&P);
-    if (fineDM != dm1_) DMDestroy(&fineDM);
+    PetscCall(MatGetOwnershipRange(P, &r0, nullptr));
+    for (size_t r = 0; r < cols.size(); ++r) PetscCall(MatSetValue(P, r0 + (PetscInt)r, cols[r], 1.0, INSERT_VALUES));
+    PetscCall(MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY));
+    PetscCall(PCMGSetInterpolation(pc, l, P));
+    PetscCall(MatDestroy(&P));
+    if (fineDM != dm1_) PetscCall(DMDestroy(&fineDM));
     fineDM = cdm;
     fine = coarse;
   }
-  if (fineDM != dm1_) DMDestroy(&fineDM);
-  PCMGSetGalerkin(pc, PC_MG_GALERKIN_BOTH);
+  if (fineDM != dm1_) PetscCall(DMDestroy(&fineDM));
+  PetscCall(PCMGSetGalerkin(pc, PC_MG_GALERKIN_BOTH));
+  PetscFunctionReturn(0);
 }
 
-BrinkmanSchur::~BrinkmanSchur() {
+BrinkmanSchur::~BrinkmanSchur() { release(); }
+
+void BrinkmanSchur::release() {
   KSPDestroy(&inner_);
   MatDestroy(&L_);
   VecDestroy(&diag_);
@@ -320,18 +340,10 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   KSPSetUp(inner_);
 }
 
-void BrinkmanSchur::attach(PC pc) {
-  PCSetType(pc, PCSHELL);
-  PCShellSetContext(pc, this);
-  PCShellSetApply(pc, apply);
-  PCShellSetName(pc, "Brinkman (Cahouet-Chabard) Schur preconditioner; inner solve -pressure_");
-}
-
-PetscErrorCode BrinkmanSchur::apply(PC pc, Vec r, Vec z) {
-  void *ctx;
+PetscErrorCode BrinkmanSchur::attach(PC pc) {
   PetscFunctionBeginUser;
-  PetscCall(PCShellGetContext(pc, &ctx));
-  PetscCall(static_cast<BrinkmanSchur *>(ctx)->applyInverse(r, z));
+  PetscCall(PCSetType(pc, PCBRINKMANSCHUR));
+  PetscCall(PCBrinkmanSchurSetOperator(pc, this));
   PetscFunctionReturn(0);
 }
 

@@ -32,8 +32,8 @@ public:
   // Whether the automatic choice may take PFMG (before the first update; the caller
   // allows it where the velocity block is point Jacobi).
   void allowStructured(bool yes) { structuredAllowed_ = yes; }
-  // Turn a PC (the Schur block's) into this preconditioner.
-  void attach(PC pc);
+  // Make pc (the Schur block's) of type brinkmanschur applying this (FlowPreconditioners.h).
+  PetscErrorCode attach(PC pc);
   // z = S^-1 r for r, z on the pressure unknowns (one per cell).
   PetscErrorCode applyInverse(Vec r, Vec z);
   Mat operatorL() const { return L_; }
@@ -58,9 +58,11 @@ public:
   KSP inner() const { return inner_; }
 
 private:
-  static PetscErrorCode apply(PC pc, Vec r, Vec z);
-  void buildHierarchy(PC pc);
+  PetscErrorCode create(); // vectors and the inner KSP
+  void release();          // destroys every PETSc object
+  PetscErrorCode buildHierarchy(PC pc);
   void chooseInnerPreconditioner(double contrast);
+  PetscErrorCode createInner(); // L's storage and the inner solve for innerPc_
   bool anyPeriodic() const;
   const mesh::Grid &grid_;
   FluidProperties fluid_;

@@ -1,5 +1,6 @@
 #include "fvm/FlowSolver.h"
 #include "fvm/DarcyStart.h"
+#include "fvm/FlowPreconditioners.h"
 #include "fvm/SchurUpperJacobi.h"
 #include "fvm/Slots.h"
 #include "sys/PetscShims.h"
@@ -66,6 +67,7 @@ void OptionDefaults::setHypre(const std::string &prefix, const std::string &defa
 FlowSolver::FlowSolver(const mesh::Grid &grid, const FluidProperties &fluid, const FlowBoundary &bc,
                        const SolverSettings &settings)
     : grid_(grid), asm_(grid, fluid, bc), set_(settings) {
+  registerFlowPreconditioners();
   DMCreateGlobalVector(grid_.dm(), &x_);
   VecDuplicate(x_, &b_);
   VecDuplicate(x_, &r_);

@@ -1,22 +1,33 @@
 #include "fvm/SchurUpperJacobi.h"
+#include "fvm/FlowPreconditioners.h"
 #include "fvm/Slots.h"
+#include "sys/PetscError.h"
 
 namespace fvm {
 
 namespace {
+PetscErrorCode createWork(Mat A, Vec *invDiag, Vec *rp, Vec *yp) {
+  PetscInt n;
+  MPI_Comm comm;
+  PetscFunctionBeginUser;
+  PetscCall(MatCreateVecs(A, invDiag, nullptr));
+  PetscCall(VecGetLocalSize(*invDiag, &n));
+  PetscCall(PetscObjectGetComm((PetscObject)A, &comm));
+  PetscCall(VecCreateMPI(comm, cellOf(n), PETSC_DETERMINE, rp));
+  PetscCall(VecDuplicate(*rp, yp));
+  PetscFunctionReturn(0);
 }
+} // namespace
 
 SchurUpperJacobi::SchurUpperJacobi(Mat A, BrinkmanSchur &schur) : A_(A), schur_(schur) {
-  MatCreateVecs(A_, &invDiag_, nullptr);
-  PetscInt n;
-  VecGetLocalSize(invDiag_, &n);
-  MPI_Comm comm;
-  PetscObjectGetComm((PetscObject)A_, &comm);
-  VecCreateMPI(comm, cellOf(n), PETSC_DETERMINE, &rp_);
-  VecDuplicate(rp_, &yp_);
+  const PetscErrorCode ierr = createWork(A_, &invDiag_, &rp_, &yp_);
+  if (ierr) release(); // a constructor that throws runs no destructor
+  sys::petscCheck(ierr, "fvm::SchurUpperJacobi");
 }
 
-SchurUpperJacobi::~SchurUpperJacobi() {
+SchurUpperJacobi::~SchurUpperJacobi() { release(); }
+
+void SchurUpperJacobi::release() {
   VecDestroy(&invDiag_);
   VecDestroy(&rp_);
   VecDestroy(&yp_);
@@ -24,13 +35,11 @@ SchurUpperJacobi::~SchurUpperJacobi() {
   VecScatterDestroy(&toGhost_);
 }
 
-void SchurUpperJacobi::attach(PC pc) {
-  PCSetType(pc, PCSHELL);
-  PCShellSetContext(pc, this);
-  PCShellSetSetUp(pc, setUp);
-  PCShellSetApply(pc, apply);
-  PCShellSetName(pc, "Schur upper factorisation, velocity block point Jacobi, Schur block Brinkman "
-                     "(no sub-matrices); inner solve -pressure_");
+PetscErrorCode SchurUpperJacobi::attach(PC pc) {
+  PetscFunctionBeginUser;
+  PetscCall(PCSetType(pc, PCSCHURUPPERJACOBI));
+  PetscCall(PCSchurUpperJacobiSetOperator(pc, this));
+  PetscFunctionReturn(0);
 }
 
 // The pressure unknowns of a saddle-point vector (the KSP's work vectors carry no block
@@ -49,19 +58,16 @@ static PetscErrorCode gatherPressure(Vec from, Vec to) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SchurUpperJacobi::setUp(PC pc) {
-  void *ctx;
-  PetscFunctionBeginUser;
-  PetscCall(PCShellGetContext(pc, &ctx));
-  auto *self = static_cast<SchurUpperJacobi *>(ctx);
-  PetscCall(MatGetDiagonal(self->A_, self->invDiag_));
+PetscErrorCode SchurUpperJacobi::setUp() {
   PetscScalar *d;
   PetscInt n;
-  PetscCall(VecGetLocalSize(self->invDiag_, &n));
-  PetscCall(VecGetArray(self->invDiag_, &d));
+  PetscFunctionBeginUser;
+  PetscCall(MatGetDiagonal(A_, invDiag_));
+  PetscCall(VecGetLocalSize(invDiag_, &n));
+  PetscCall(VecGetArray(invDiag_, &d));
   for (PetscInt i = 0; i < n; ++i) d[i] = isPressure(i) ? 0.0 : 1.0 / d[i]; // continuity rows: zero diagonal
-  PetscCall(VecRestoreArray(self->invDiag_, &d));
-  PetscCall(self->findPressureEntries());
+  PetscCall(VecRestoreArray(invDiag_, &d));
+  PetscCall(findPressureEntries());
   PetscFunctionReturn(0);
 }
 
@@ -174,14 +180,11 @@ PetscErrorCode SchurUpperJacobi::applyVelocity(Vec r, Vec y) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SchurUpperJacobi::apply(PC pc, Vec r, Vec y) {
-  void *ctx;
+PetscErrorCode SchurUpperJacobi::apply(Vec r, Vec y) {
   PetscFunctionBeginUser;
-  PetscCall(PCShellGetContext(pc, &ctx));
-  auto *self = static_cast<SchurUpperJacobi *>(ctx);
-  PetscCall(gatherPressure(r, self->rp_));
-  PetscCall(self->schur_.applyInverse(self->rp_, self->yp_));
-  PetscCall(self->applyVelocity(r, y));
+  PetscCall(gatherPressure(r, rp_));
+  PetscCall(schur_.applyInverse(rp_, yp_));
+  PetscCall(applyVelocity(r, y));
   PetscFunctionReturn(0);
 }
 

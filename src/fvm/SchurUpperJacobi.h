@@ -22,12 +22,15 @@ public:
   ~SchurUpperJacobi();
   SchurUpperJacobi(const SchurUpperJacobi &) = delete;
   SchurUpperJacobi &operator=(const SchurUpperJacobi &) = delete;
-  // Turn pc (the outer KSP's) into this preconditioner.
-  void attach(PC pc);
+  // Make pc (the outer KSP's) of type schurupperjacobi applying this (FlowPreconditioners.h).
+  PetscErrorCode attach(PC pc);
+  // The PC type's set-up (A's velocity diagonal and pressure entries) and application.
+  PetscErrorCode setUp();
+  PetscErrorCode apply(Vec r, Vec y);
+  const BrinkmanSchur &schur() const { return schur_; }
 
 private:
-  static PetscErrorCode setUp(PC pc);
-  static PetscErrorCode apply(PC pc, Vec r, Vec y);
+  void release(); // destroys the work vectors and the scatter
   PetscErrorCode findPressureEntries();
   PetscErrorCode applyVelocity(Vec r, Vec y); // y_u from r, y_p and A's pressure entries; y_p
   // Per block of A (0: owned columns, 1: off-rank columns), the pressure entries of local

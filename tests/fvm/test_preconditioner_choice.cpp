@@ -15,8 +15,12 @@
 //    1 % (the box at U: 1.55 %) and left out below (at U/5: 0.31 %);
 //  * a solver's defaults (-flow_*, -velocity_*, -pressure_*: GMRES restart, field
 //    split, BoomerAMG settings) are out of the options database once it is set up,
-//    so the next solver in the process sees only what the user gave (none here).
+//    so the next solver in the process sees only what the user gave (none here);
+//  * the PC types: the direct application is the outer PC schurupperjacobi, the field
+//    split's Schur block the PC brinkmanschur, and either type chosen without the
+//    solver's operator is a PETSc error, not a crash.
 #include "FlowCase.h"
+#include "fvm/FlowPreconditioners.h"
 #include <cstring>
 
 using namespace testing_fp;
@@ -43,7 +47,48 @@ struct Outcome {
   int leftovers; // -flow_/-velocity_/-pressure_ options in the database after the solve
   double oseenShare;
   bool oseenKept;
+  std::string outerPcType, schurPcType; // schurPcType: the field split's Schur block PC ("" without one)
 };
+
+void pcTypes(KSP ksp, Outcome &o) {
+  PC pc;
+  PCType t;
+  KSPGetPC(ksp, &pc);
+  PCGetType(pc, &t);
+  o.outerPcType = t;
+  if (o.outerPcType != PCFIELDSPLIT) return;
+  PetscInt n;
+  KSP *sub;
+  PCFieldSplitGetSubKSP(pc, &n, &sub);
+  PC spc;
+  KSPGetPC(sub[n - 1], &spc);
+  PCGetType(spc, &t);
+  o.schurPcType = t;
+  PetscFree(sub);
+}
+
+// A PC of the type, given an operator of the right size but not the solver's: its
+// set-up and application must fail with a PETSc error code.
+int failsWithoutOperator(const char *type) {
+  fvm::registerFlowPreconditioners();
+  Mat A;
+  Vec x, y;
+  MatCreateConstantDiagonal(PETSC_COMM_WORLD, 4, 4, PETSC_DETERMINE, PETSC_DETERMINE, 1.0, &A);
+  MatCreateVecs(A, &x, &y);
+  VecSet(x, 1.0);
+  PC pc;
+  PCCreate(PETSC_COMM_WORLD, &pc);
+  PCSetOperators(pc, A, A);
+  PCSetType(pc, type);
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  const PetscErrorCode ierr = PCApply(pc, x, y);
+  PetscPopErrorHandler();
+  PCDestroy(&pc);
+  VecDestroy(&x);
+  VecDestroy(&y);
+  MatDestroy(&A);
+  return ierr != 0;
+}
 
 int solverOptionsInDatabase() {
   char *all = nullptr;
@@ -83,6 +128,7 @@ Outcome solve(bool porous, bool convection, bool direct, double pfmgContrast = 1
   o.leftovers = solverOptionsInDatabase();
   o.oseenShare = fc.solver->brinkmanSchur()->oseenShare();
   o.oseenKept = fc.solver->brinkmanSchur()->oseenKept();
+  pcTypes(fc.solver->ksp(), o);
   for (int c = 0; c < 4; ++c) o.x.push_back(fvm::gatherNatural(fc.grid->dm(), fc.solver->state(), c));
   return o;
 }
@@ -113,6 +159,7 @@ int main(int argc, char **argv) {
     ck.below("Darcy box: |measured ratio / (6a/(beta+6a)) - 1|", std::fabs(o.ratio / want - 1), 1e-12);
     ck.equal("Darcy box: point Jacobi chosen (1 = yes)", o.pc == "jacobi", 1);
     ck.equal("Darcy box: Schur upper factorisation applied directly (1 = yes)", o.direct, 1);
+    ck.equal("Darcy box: the outer PC is of type schurupperjacobi (1 = yes)", o.outerPcType == fvm::PCSCHURUPPERJACOBI, 1);
     ck.equal("Darcy box: converged (1 = yes)", o.rep.converged, 1);
     ck.equal("Darcy box: solver defaults left in the options database", o.leftovers, 0);
     say("Darcy box: Schur inner solve %s, coefficient contrast %.15g\n", o.pressurePc.c_str(), o.contrast);
@@ -137,6 +184,8 @@ int main(int argc, char **argv) {
     ck.below("clear fluid: |ratio - 1| (viscous rows: off-diagonal sum = diagonal)", std::fabs(o.ratio - 1), 1e-12);
     ck.equal("clear fluid: AMG chosen (1 = yes)", o.pc == "hypre", 1);
     ck.equal("clear fluid: field split used (1 = yes)", !o.direct, 1);
+    ck.equal("clear fluid: the Schur block's PC is of type brinkmanschur (1 = yes)",
+             o.outerPcType == PCFIELDSPLIT && o.schurPcType == fvm::PCBRINKMANSCHUR, 1);
     ck.equal("clear fluid: solver defaults left in the options database", o.leftovers, 0);
     // contrast 1 too, but with an AMG velocity block L keeps BoomerAMG
     ck.below("clear fluid: |L's coefficient contrast - 1|", std::fabs(o.contrast - 1), 1e-12);
@@ -175,6 +224,10 @@ int main(int argc, char **argv) {
     ck.equal("convective box: Oseen term kept from 1 % (1 = yes)", o.oseenKept, want >= 0.01);
     ck.equal("convective box: converged (1 = yes)", o.rep.converged, 1);
   }
+  ck.equal("brinkmanschur without the solver's operator: PETSc error (1 = yes)",
+           failsWithoutOperator(fvm::PCBRINKMANSCHUR), 1);
+  ck.equal("schurupperjacobi without the solver's operator: PETSc error (1 = yes)",
+           failsWithoutOperator(fvm::PCSCHURUPPERJACOBI), 1);
   int rc = ck.finish();
   PetscFinalize();
   return rc;
