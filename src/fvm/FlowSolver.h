@@ -8,14 +8,20 @@
 // Brinkman (Cahouet-Chabard) operator with one hypre cycle by default.
 //
 // Options prefixes: -flow_ (outer KSP), -velocity_ (velocity block), -pressure_
-// (Schur complement block), e.g. -pressure_ksp_monitor, -flow_ksp_rtol.
+// (Schur complement block), e.g. -pressure_ksp_monitor, -flow_ksp_rtol. The Schur
+// block and the direct block preconditioner are the PC types brinkmanschur and
+// schurupperjacobi (FlowPreconditioners.h). Solver defaults are set in code before
+// each SetFromOptions, so a user's option overrides them.
+//
+// The saddle-point solver (KSP, preconditioner choices and set-up) is FlowSolver.cpp;
+// the Picard driver, the assembly it calls and the steady and time-step solves are
+// FlowPicard.cpp. PETSc errors become sys::PetscFailure at the public functions.
 #include "fvm/BrinkmanSchur.h"
 #include "fvm/Medium.h"
 #include "fvm/StaggeredAssembler.h"
 #include <functional>
-#include <string>
-#include <vector>
 #include <memory>
+#include <string>
 #include <petscksp.h>
 
 namespace fvm {
@@ -56,25 +62,6 @@ struct SolveReport {
   int darcyStartIterations = -1; // pressure-solve iterations of the Darcy start; -1: none
   bool darcyStartFailed = false;  // its pressure solve did not converge: the solve started from rest
   std::string reason;          // why it stopped if not converged
-};
-
-// Defaults for solver options the user did not give (users always win), in the options
-// database only while a solver reads them: clear() takes out what set() put in, so a
-// second solver in the process, and the unused-option check, never see them.
-class OptionDefaults {
-public:
-  OptionDefaults() = default;
-  OptionDefaults(const OptionDefaults &) = delete;
-  OptionDefaults &operator=(const OptionDefaults &) = delete;
-  ~OptionDefaults() { clear(); }
-  void set(const char *name, const char *value);
-  // Tuned BoomerAMG defaults for an options prefix such as "-velocity_" (only if its PC,
-  // given as <prefix>pc_type or else defaultType, is hypre).
-  void setHypre(const std::string &prefix, const std::string &defaultType = "hypre");
-  void clear();
-
-private:
-  std::vector<std::string> inserted_;
 };
 
 class FlowSolver {
@@ -127,23 +114,35 @@ public:
   const BrinkmanSchur *brinkmanSchur() const { return schur_.get(); }
 
 private:
-  SolveReport solve(Medium &medium, double dt);
-  bool linearSolve(SolveReport &rep); // KSPSolve(b_ -> x_); false (and rep.reason) on a PETSc error
-  void configureKsp();
-  void setupKsp(double dt);
+  // Saddle-point solver (FlowSolver.cpp).
+  PetscErrorCode create(); // vectors, the outer KSP, the Darcy start
+  PetscErrorCode configureKsp();
+  PetscErrorCode setOuterDefaults(); // the outer KSP's defaults, in code; the user's options win
+  PetscErrorCode setupKsp(double dt);
+  PetscErrorCode updateSchur(double dt); // the Brinkman Schur block at a preconditioner rebuild
+  PetscErrorCode firstSetUp();           // the PCs and sub-solvers, at the first set-up
+  PetscErrorCode configureSubSolvers(PC pc);
   // The preconditioner was set up on A as it is now, for this dt.
   bool preconditionerCurrent(double dt) const;
+  // max over owned velocity rows of sum_j!=i |a_ij| / |a_ii| (collective).
+  PetscErrorCode velocityOffDiagonalRatio(double *ratio) const;
+  PetscErrorCode chooseVelocityPreconditioner();
+  PetscErrorCode directSchurApplies(bool *applies) const;
+  PetscErrorCode velocityOverLength(Vec state, const double len[3], double *rate) const; // max_c |u_c| / len[c]
+  PetscErrorCode oseenRateOf(Vec state, double *rate) const;
+  // Picard driver (FlowPicard.cpp).
+  PetscErrorCode solve(Medium &medium, double dt, SolveReport &rep);
+  PetscErrorCode startFromDarcy(Medium &medium, SolveReport &rep); // a steady solve from rest
+  PetscErrorCode residual(double *res, PetscReal *bnorm);          // ||b - A x|| / ||b|| at the assembly
+  PetscErrorCode polish(PetscReal bnorm, SolveReport &rep);        // the converged steady solve's last solve
+  PetscErrorCode picardStep(int it, double dt, bool linear, PetscReal bnorm, double kappa, SolveReport &rep);
+  PetscErrorCode linearSolve(SolveReport &rep, bool *ok); // KSPSolve(b_ -> x_); *ok false (and rep.reason) on its error
   // Assemble A and b at the current state unless neither the medium nor the iterate
   // changed since the last steady assembly (PETSc object states tell).
-  void assemble(Medium &medium, double dt);
-  // max over owned velocity rows of sum_j!=i |a_ij| / |a_ii| (collective).
-  double velocityOffDiagonalRatio() const;
-  void chooseVelocityPreconditioner();
-  bool directSchurApplies() const;
-  double velocityOverLength(Vec state, const double len[3]) const; // max_c |u_c| / len[c]
+  PetscErrorCode assemble(Medium &medium, double dt);
   // The inlet's plug flow (u = U_inlet / n on every x-face) into plug and, ghosted,
   // plugLocal: the state a steady solve from rest linearises convection about.
-  void plugFlow(Vec plug, Vec plugLocal) const;
+  PetscErrorCode plugFlow(Vec plug, Vec plugLocal) const;
   const mesh::Grid &grid_;
   StaggeredAssembler asm_;
   SolverSettings set_;
@@ -154,7 +153,6 @@ private:
   // Oseen rate (oseenRate) of what the last assembly linearised about:
   // the plug flow's, or -1 for x_ itself (evaluated when needed).
   double linearisedRate_ = -1;
-  OptionDefaults defaults_; // ours, until the first set-up has read them
   KSP ksp_ = nullptr;
   std::unique_ptr<BrinkmanSchur> schur_;
   std::unique_ptr<class SchurUpperJacobi> shell_;
@@ -172,7 +170,7 @@ private:
     PetscObjectState state = -1;
     bool operator==(const Stamp &o) const { return id == o.id && state == o.state; }
   };
-  static Stamp stampOf(Vec v);
+  static PetscErrorCode stampOf(Vec v, Stamp *st);
   Stamp assembledMedium_, assembledState_; // at the last steady assembly
   Stamp fixedMedium_;                      // medium and dt of the assembler's stored Fixed part
   double fixedDt_ = -1;
