@@ -1,5 +1,6 @@
 #include "app/Effects.h"
 #include "app/Options.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 
 namespace app {
@@ -70,14 +71,14 @@ PetscLogStage EffectSet::stage(const std::string &e) {
   auto it = stages_.find(e);
   if (it != stages_.end()) return it->second;
   PetscLogStage s;
-  PetscCallAbort(PETSC_COMM_WORLD, PetscLogStageRegister(e.c_str(), &s));
+  sys::petscCheck(PetscLogStageRegister(e.c_str(), &s), "PetscLogStageRegister");
   stages_[e] = s;
   return s;
 }
 
 StageScope::StageScope(EffectSet &effects, const std::string &e) {
-  PetscCallAbort(PETSC_COMM_WORLD, PetscLogStagePush(effects.stage(e)));
+  sys::petscCheck(PetscLogStagePush(effects.stage(e)), "PetscLogStagePush");
 }
-StageScope::~StageScope() { PetscCallAbort(PETSC_COMM_WORLD, PetscLogStagePop()); }
+StageScope::~StageScope() { (void)PetscLogStagePop(); } // a destructor cannot throw
 
 } // namespace app

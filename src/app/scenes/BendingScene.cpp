@@ -1,6 +1,7 @@
 // bending: options and set-up (the scene is described in BendingScene.h).
 #include "app/scenes/BendingScene.h"
 #include "app/ChannelFluid.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 
@@ -127,13 +128,13 @@ Vec BendingScene::startDem(MPI_Comm comm) {
     return savedMedium;
   }
   nGlobal_ = (long)layout_.centres.size() * nsf_;
-  PetscCallAbort(comm, DMCreateGlobalVector(medium_->dm(), &savedMedium));
+  sys::petscCheck(DMCreateGlobalVector(medium_->dm(), &savedMedium), "DMCreateGlobalVector");
   io::Restored rs;
   try {
     rs = io::readCheckpoint(comm, restart_, record(0, 0, 0), solver_->state(), savedMedium);
     dem_->restoreState(rs.dem, !dtGiven_, fibre_.dt);
   } catch (const std::exception &e) {
-    PetscCallAbort(comm, VecDestroy(&savedMedium));
+    sys::petscCheck(VecDestroy(&savedMedium), "VecDestroy");
     throw InputError(e.what());
   }
   startFluidSteps_ = (long)rs.run.clock.at("fluid_step");
@@ -156,12 +157,12 @@ void BendingScene::buildCoupler(const RunContext &ctx, Vec savedMedium) {
     dem_->fibreAxes(axes_);
     vfReport_ = coupler_->voidFraction(couple::viewOf(dem_->particles(), &axes_), *medium_);
   } catch (const std::invalid_argument &e) {
-    PetscCallAbort(ctx.comm, VecDestroy(&savedMedium));
+    sys::petscCheck(VecDestroy(&savedMedium), "VecDestroy");
     throw InputError(e.what());
   }
   if (savedMedium) { // porosity and its previous level as the interrupted run had them
-    PetscCallAbort(ctx.comm, VecCopy(savedMedium, medium_->global()));
-    PetscCallAbort(ctx.comm, VecDestroy(&savedMedium));
+    sys::petscCheck(VecCopy(savedMedium, medium_->global()), "VecCopy");
+    sys::petscCheck(VecDestroy(&savedMedium), "VecDestroy");
   }
 }
 
