@@ -7,7 +7,8 @@
 //                 the forces on them (drag from the registered closure, eq. 10-12)
 //   deposit       the drag's reaction into the medium: beta, beta U_p, explicit part
 //   freeze        the drag and the other forces kept in each particle for the DEM
-//                 sub-steps, where frozenForce relaxes the drag exactly over each step
+//                 sub-steps (couple::FrozenCoupling, fields couple adds to the particles),
+//                 whose force() relaxes the drag exactly over each step
 // A fixed bed in a steady solve runs sampleForces + deposit before every Picard
 // iteration (attachSteady); a transient scene calls the four in its step.
 #include "couple/ExchangeDeposition.h"
