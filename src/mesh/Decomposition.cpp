@@ -1,4 +1,5 @@
 #include "mesh/Decomposition.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,8 +10,8 @@ Decomposition Decomposition::fromOwnership(MPI_Comm comm, const Vec3 &length, co
                                            const Int3 &cells, const std::array<std::vector<PetscInt>, 3> &ownership) {
   Decomposition d;
   d.comm_ = comm;
-  MPI_Comm_rank(comm, &d.rank_);
-  MPI_Comm_size(comm, &d.size_);
+  sys::petscCheck(MPI_Comm_rank(comm, &d.rank_), "MPI_Comm_rank");
+  sys::petscCheck(MPI_Comm_size(comm, &d.size_), "MPI_Comm_size");
   d.length_ = length;
   d.periodic_ = periodic;
   d.cells_ = cells;
@@ -34,9 +35,11 @@ Decomposition Decomposition::fromOwnership(MPI_Comm comm, const Vec3 &length, co
 
 Decomposition Decomposition::fromDMDA(MPI_Comm comm, DM da, const Vec3 &length, const std::array<bool, 3> &periodic) {
   PetscInt M, N, P, m, n, p;
-  DMDAGetInfo(da, nullptr, &M, &N, &P, &m, &n, &p, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr);
+  sys::petscCheck(
+      DMDAGetInfo(da, nullptr, &M, &N, &P, &m, &n, &p, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr),
+      "DMDAGetInfo");
   const PetscInt *lx, *ly, *lz;
-  DMDAGetOwnershipRanges(da, &lx, &ly, &lz);
+  sys::petscCheck(DMDAGetOwnershipRanges(da, &lx, &ly, &lz), "DMDAGetOwnershipRanges");
   std::array<std::vector<PetscInt>, 3> own{std::vector<PetscInt>(lx, lx + m), std::vector<PetscInt>(ly, ly + n),
                                            std::vector<PetscInt>(lz, lz + p)};
   return fromOwnership(comm, length, periodic, {(int)M, (int)N, (int)P}, own);
@@ -48,11 +51,12 @@ Decomposition Decomposition::balanced(MPI_Comm comm, const Vec3 &length, const s
   DM da;
   DMBoundaryType bt[3];
   for (int k = 0; k < 3; ++k) bt[k] = periodic[k] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE;
-  DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, cells[0], cells[1], cells[2], procs[0], procs[1], procs[2],
-               1, 1, nullptr, nullptr, nullptr, &da);
-  DMSetUp(da);
+  sys::petscCheck(DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, cells[0], cells[1], cells[2], procs[0],
+                               procs[1], procs[2], 1, 1, nullptr, nullptr, nullptr, &da),
+                  "DMDACreate3d");
+  sys::petscCheck(DMSetUp(da), "DMSetUp");
   Decomposition d = fromDMDA(comm, da, length, periodic);
-  DMDestroy(&da);
+  sys::petscCheck(DMDestroy(&da), "DMDestroy");
   return d;
 }
 

@@ -3,6 +3,7 @@
 // operator uses at non-periodic sides. Shared by the assembler's stencil and the flow
 // diagnostics, so both read neighbours the same way.
 #include "mesh/Grid.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 
 namespace mesh {
@@ -17,7 +18,7 @@ struct GhostedCells {
       N[d] = g.cells()[d];
       per[d] = g.periodic(d);
     }
-    DMDAGetGhostCorners(g.dm(), &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
+    sys::petscCheck(DMDAGetGhostCorners(g.dm(), &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]), "DMDAGetGhostCorners");
   }
   // Local (ghosted) index of cell (i, j, k), which may be a ghost.
   PetscInt cellLocal(PetscInt i, PetscInt j, PetscInt k) const {

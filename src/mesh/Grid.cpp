@@ -1,4 +1,5 @@
 #include "mesh/Grid.h"
+#include "sys/PetscError.h"
 #include <stdexcept>
 
 namespace mesh {
@@ -36,7 +37,7 @@ Grid::Grid(MPI_Comm comm, const GridSpec &spec, PetscInt dof) : spec_(spec) {
   // file gives origin and spacing), and they cost a dof-3 DMDA and vector (7 MB and
   // 5-8 ms on bench C).
   PetscInt xs, ys, zs, xm, ym, zm;
-  DMDAGetCorners(da_, &xs, &ys, &zs, &xm, &ym, &zm);
+  sys::petscCheck(DMDAGetCorners(da_, &xs, &ys, &zs, &xm, &ym, &zm), "DMDAGetCorners");
   start_ = {(int)xs, (int)ys, (int)zs};
   count_ = {(int)xm, (int)ym, (int)zm};
   decomp_ = Decomposition::fromDMDA(comm, da_, spec.length, {periodic(0), periodic(1), periodic(2)});
@@ -47,14 +48,16 @@ Grid::~Grid() { DMDestroy(&da_); }
 DM Grid::createCompatible(PetscInt dof, PetscInt stencilWidth) const {
   DM other;
   if (stencilWidth <= 1) {
-    DMDACreateCompatibleDMDA(da_, dof, &other);
+    sys::petscCheck(DMDACreateCompatibleDMDA(da_, dof, &other), "DMDACreateCompatibleDMDA");
     return other;
   }
   MPI_Comm comm = PetscObjectComm((PetscObject)da_);
   PetscInt m, n, p;
   const PetscInt *l[3];
-  DMDAGetInfo(da_, nullptr, nullptr, nullptr, nullptr, &m, &n, &p, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr);
-  DMDAGetOwnershipRanges(da_, &l[0], &l[1], &l[2]);
+  sys::petscCheck(DMDAGetInfo(da_, nullptr, nullptr, nullptr, nullptr, &m, &n, &p, nullptr, nullptr, nullptr, nullptr,
+                              nullptr, nullptr),
+                  "DMDAGetInfo");
+  sys::petscCheck(DMDAGetOwnershipRanges(da_, &l[0], &l[1], &l[2]), "DMDAGetOwnershipRanges");
   const PetscInt procs[3] = {m, n, p};
   for (int d = 0; d < 3; ++d)
     for (PetscInt r = 0; r < procs[d]; ++r)
@@ -63,9 +66,10 @@ DM Grid::createCompatible(PetscInt dof, PetscInt stencilWidth) const {
                                     ", fewer than the " + std::to_string(stencilWidth) + "-cell ghost layer needed");
   DMBoundaryType bt[3];
   for (int d = 0; d < 3; ++d) bt[d] = periodic(d) ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE;
-  DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, spec_.cells[0], spec_.cells[1], spec_.cells[2], m, n, p, dof,
-               stencilWidth, l[0], l[1], l[2], &other);
-  DMSetUp(other);
+  sys::petscCheck(DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, spec_.cells[0], spec_.cells[1],
+                               spec_.cells[2], m, n, p, dof, stencilWidth, l[0], l[1], l[2], &other),
+                  "DMDACreate3d");
+  sys::petscCheck(DMSetUp(other), "DMSetUp");
   return other;
 }
 

@@ -1,4 +1,5 @@
 #include "mesh/WeightedPartition.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -86,14 +87,15 @@ std::array<std::vector<long>, 3> slabCounts(MPI_Comm comm, const GridSpec &spec,
       ++c[d][i];
     }
   for (int d = 0; d < 3; ++d)
-    MPI_Allreduce(MPI_IN_PLACE, c[d].data(), (int)c[d].size(), MPI_LONG, MPI_SUM, comm);
+    sys::petscCheck(MPI_Allreduce(MPI_IN_PLACE, c[d].data(), (int)c[d].size(), MPI_LONG, MPI_SUM, comm),
+                    "MPI_Allreduce");
   return c;
 }
 
 GridSpec weightedOwnership(MPI_Comm comm, const GridSpec &spec, const double *x, int n, const PartitionCost &cost) {
   if (!(cost.cell > 0) || !(cost.particle >= 0)) throw std::invalid_argument("partition costs must be cell > 0, particle >= 0");
   int size = 1;
-  MPI_Comm_size(comm, &size);
+  sys::petscCheck(MPI_Comm_size(comm, &size), "MPI_Comm_size");
   const auto counts = slabCounts(comm, spec, x, n);
   long total = 0;
   for (long c : counts[0]) total += c;
@@ -171,13 +173,13 @@ GridSpec weightedOwnership(MPI_Comm comm, const GridSpec &spec, const double *x,
 
 RankLoad rankLoad(MPI_Comm comm, long localCells, long localParticles, const PartitionCost &cost) {
   int size = 1;
-  MPI_Comm_size(comm, &size);
+  sys::petscCheck(MPI_Comm_size(comm, &size), "MPI_Comm_size");
   long mx[2] = {localCells, localParticles}, sm[2] = {localCells, localParticles};
-  MPI_Allreduce(MPI_IN_PLACE, mx, 2, MPI_LONG, MPI_MAX, comm);
-  MPI_Allreduce(MPI_IN_PLACE, sm, 2, MPI_LONG, MPI_SUM, comm);
+  sys::petscCheck(MPI_Allreduce(MPI_IN_PLACE, mx, 2, MPI_LONG, MPI_MAX, comm), "MPI_Allreduce");
+  sys::petscCheck(MPI_Allreduce(MPI_IN_PLACE, sm, 2, MPI_LONG, MPI_SUM, comm), "MPI_Allreduce");
   double work = cost.cell * localCells + cost.particle * localParticles, wmax = work, wsum = work;
-  MPI_Allreduce(MPI_IN_PLACE, &wmax, 1, MPI_DOUBLE, MPI_MAX, comm);
-  MPI_Allreduce(MPI_IN_PLACE, &wsum, 1, MPI_DOUBLE, MPI_SUM, comm);
+  sys::petscCheck(MPI_Allreduce(MPI_IN_PLACE, &wmax, 1, MPI_DOUBLE, MPI_MAX, comm), "MPI_Allreduce");
+  sys::petscCheck(MPI_Allreduce(MPI_IN_PLACE, &wsum, 1, MPI_DOUBLE, MPI_SUM, comm), "MPI_Allreduce");
   RankLoad r;
   r.cellsMax = mx[0];
   r.particlesMax = mx[1];
