@@ -1,4 +1,5 @@
 #include "couple/Coupler.h"
+#include "sys/PetscError.h"
 #include <cmath>
 #include <stdexcept>
 
@@ -54,10 +55,10 @@ ExchangeReport Coupler::deposit(const ParticleView &p, fvm::Medium &medium) {
 
 void Coupler::attachSteady(fvm::FlowSolver &solver, const ParticleView &p, PetscLogStage stage) {
   solver.setMediumUpdate([this, &solver, p, stage](Vec, fvm::Medium &m) {
-    PetscLogStagePush(stage);
+    sys::petscCheck(PetscLogStagePush(stage), "PetscLogStagePush");
     sampleForces(p, solver, m);
     deposit(p, m);
-    PetscLogStagePop();
+    sys::petscCheck(PetscLogStagePop(), "PetscLogStagePop");
   });
 }
 

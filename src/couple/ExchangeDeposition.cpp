@@ -1,4 +1,5 @@
 #include "couple/ExchangeDeposition.h"
+#include "sys/PetscError.h"
 
 namespace couple {
 
@@ -23,7 +24,7 @@ ExchangeReport ExchangeDeposition::deposit(const Footprints &fp, const double *c
 
   double local[7] = {0};
   const PetscScalar *g;
-  VecGetArrayRead(dep_.global(), &g);
+  sys::petscCheck(VecGetArrayRead(dep_.global(), &g), "VecGetArrayRead");
   PetscInt idx = 0;
   medium.forEachCell([&](double, double, double, PetscScalar *v) {
     const PetscScalar *e = g + 7 * idx++;
@@ -34,9 +35,10 @@ ExchangeReport ExchangeDeposition::deposit(const Footprints &fp, const double *c
     }
     for (int m = 0; m < 7; ++m) local[m] += e[m] * vc;
   });
-  VecRestoreArrayRead(dep_.global(), &g);
+  sys::petscCheck(VecRestoreArrayRead(dep_.global(), &g), "VecRestoreArrayRead");
   double tot[7];
-  MPI_Allreduce(local, tot, 7, MPI_DOUBLE, MPI_SUM, PetscObjectComm((PetscObject)grid_.dm()));
+  sys::petscCheck(MPI_Allreduce(local, tot, 7, MPI_DOUBLE, MPI_SUM, PetscObjectComm((PetscObject)grid_.dm())),
+                  "MPI_Allreduce");
   ExchangeReport r;
   r.beta = tot[0];
   for (int d = 0; d < 3; ++d) {

@@ -1,5 +1,6 @@
 #include "couple/Footprint.h"
 #include "couple/SphereBox.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -136,7 +137,7 @@ void FootprintBuilder::checkRadius(MPI_Comm comm, const double *rad, int n) cons
   if (method_ == VoidFractionMethod::Centre || method_ == VoidFractionMethod::Kernel) return;
   double rl = 0, r = 0;
   for (int p = 0; p < n; ++p) rl = std::max(rl, rad[p]);
-  MPI_Allreduce(&rl, &r, 1, MPI_DOUBLE, MPI_MAX, comm);
+  sys::petscCheck(MPI_Allreduce(&rl, &r, 1, MPI_DOUBLE, MPI_MAX, comm), "MPI_Allreduce");
   static const char *opt[3] = {"-da_grid_x", "-da_grid_y", "-da_grid_z"};
   for (int d = 0; d < 3; ++d)
     if (r > grid_.h(d)) {

@@ -1,4 +1,5 @@
 #include "couple/GhostDeposit.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
@@ -9,13 +10,14 @@ GhostDeposit::GhostDeposit(const mesh::Grid &grid, PetscInt dof, PetscInt stenci
   dm_ = grid.createCompatible(dof, std::max<PetscInt>(1, stencilWidth));
   DMDAStencilType st;
   PetscInt sw;
-  DMDAGetInfo(dm_, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &sw, nullptr, nullptr,
-              nullptr, &st);
+  sys::petscCheck(DMDAGetInfo(dm_, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &sw, nullptr,
+                              nullptr, nullptr, &st),
+                  "DMDAGetInfo");
   if (st != DMDA_STENCIL_BOX || sw < 1) throw std::logic_error("deposition needs a BOX stencil of width >= 1");
-  DMCreateLocalVector(dm_, &local_);
-  DMCreateGlobalVector(dm_, &global_);
+  sys::petscCheck(DMCreateLocalVector(dm_, &local_), "DMCreateLocalVector");
+  sys::petscCheck(DMCreateGlobalVector(dm_, &global_), "DMCreateGlobalVector");
   PetscInt m[3];
-  DMDAGetGhostCorners(dm_, &gs_[0], &gs_[1], &gs_[2], &m[0], &m[1], &m[2]);
+  sys::petscCheck(DMDAGetGhostCorners(dm_, &gs_[0], &gs_[1], &gs_[2], &m[0], &m[1], &m[2]), "DMDAGetGhostCorners");
   for (int d = 0; d < 3; ++d) ge_[d] = gs_[d] + m[d];
 }
 
@@ -27,10 +29,10 @@ GhostDeposit::~GhostDeposit() {
 }
 
 void GhostDeposit::begin() {
-  VecSet(local_, 0.0);
+  sys::petscCheck(VecSet(local_, 0.0), "VecSet");
   outside_ = 0;
   scratch_.assign(dof_, 0.0);
-  DMDAVecGetArrayDOF(dm_, local_, &a_);
+  sys::petscCheck(DMDAVecGetArrayDOF(dm_, local_, &a_), "DMDAVecGetArrayDOF");
 }
 
 PetscScalar *GhostDeposit::at(PetscInt i, PetscInt j, PetscInt k) {
@@ -44,12 +46,13 @@ PetscScalar *GhostDeposit::at(PetscInt i, PetscInt j, PetscInt k) {
 }
 
 void GhostDeposit::finish() {
-  DMDAVecRestoreArrayDOF(dm_, local_, &a_);
+  sys::petscCheck(DMDAVecRestoreArrayDOF(dm_, local_, &a_), "DMDAVecRestoreArrayDOF");
   a_ = nullptr;
-  VecSet(global_, 0.0);
-  DMLocalToGlobal(dm_, local_, ADD_VALUES, global_);
+  sys::petscCheck(VecSet(global_, 0.0), "VecSet");
+  sys::petscCheck(DMLocalToGlobal(dm_, local_, ADD_VALUES, global_), "DMLocalToGlobal");
   long total = 0;
-  MPI_Allreduce(&outside_, &total, 1, MPI_LONG, MPI_SUM, PetscObjectComm((PetscObject)dm_));
+  sys::petscCheck(MPI_Allreduce(&outside_, &total, 1, MPI_LONG, MPI_SUM, PetscObjectComm((PetscObject)dm_)),
+                  "MPI_Allreduce");
   if (total) {
     std::ostringstream s;
     s << total << " particle-cell contribution(s) fell outside the owning rank's ghost layer: particles must be "

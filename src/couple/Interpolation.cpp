@@ -1,4 +1,5 @@
 #include "couple/Interpolation.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,10 +10,10 @@ Interpolation::Interpolation(const mesh::Grid &grid, double viscosity, int reach
     : grid_(grid), bnd_(grid), mu_(viscosity) {
   dmRaw_ = grid.createCompatible(5); // u, v, w, p, n
   dmF_ = grid.createCompatible(kDof, std::max(1, reach));
-  DMCreateGlobalVector(dmRaw_, &rawG_);
-  DMCreateLocalVector(dmRaw_, &rawL_);
-  DMCreateGlobalVector(dmF_, &fG_);
-  DMCreateLocalVector(dmF_, &fL_);
+  sys::petscCheck(DMCreateGlobalVector(dmRaw_, &rawG_), "DMCreateGlobalVector");
+  sys::petscCheck(DMCreateLocalVector(dmRaw_, &rawL_), "DMCreateLocalVector");
+  sys::petscCheck(DMCreateGlobalVector(dmF_, &fG_), "DMCreateGlobalVector");
+  sys::petscCheck(DMCreateLocalVector(dmF_, &fL_), "DMCreateLocalVector");
 }
 
 Interpolation::~Interpolation() {
@@ -27,7 +28,7 @@ Interpolation::~Interpolation() {
 
 void Interpolation::update(Vec cellVelocity, Vec cellPressure, const fvm::Medium *medium) {
   if (f_) {
-    DMDAVecRestoreArrayDOF(dmF_, fL_, &f_);
+    sys::petscCheck(DMDAVecRestoreArrayDOF(dmF_, fL_, &f_), "DMDAVecRestoreArrayDOF");
     f_ = nullptr;
   }
   const auto s = grid_.ownedStart(), c = grid_.ownedCount();
@@ -35,25 +36,25 @@ void Interpolation::update(Vec cellVelocity, Vec cellPressure, const fvm::Medium
   // Owned blocks of compatible DMDAs share the i-fastest layout: interleave them.
   const PetscScalar *u, *p, *m = nullptr;
   PetscScalar *raw;
-  VecGetArrayRead(cellVelocity, &u);
-  VecGetArrayRead(cellPressure, &p);
-  if (medium) VecGetArrayRead(medium->global(), &m);
-  VecGetArray(rawG_, &raw);
+  sys::petscCheck(VecGetArrayRead(cellVelocity, &u), "VecGetArrayRead");
+  sys::petscCheck(VecGetArrayRead(cellPressure, &p), "VecGetArrayRead");
+  if (medium) sys::petscCheck(VecGetArrayRead(medium->global(), &m), "VecGetArrayRead");
+  sys::petscCheck(VecGetArray(rawG_, &raw), "VecGetArray");
   for (PetscInt q = 0; q < ncell; ++q) {
     for (int d = 0; d < 3; ++d) raw[5 * q + d] = u[3 * q + d];
     raw[5 * q + 3] = p[q];
     raw[5 * q + 4] = m ? m[fvm::kMediumDof * q + fvm::kN] : 1.0;
   }
-  VecRestoreArray(rawG_, &raw);
-  if (medium) VecRestoreArrayRead(medium->global(), &m);
-  VecRestoreArrayRead(cellPressure, &p);
-  VecRestoreArrayRead(cellVelocity, &u);
-  DMGlobalToLocal(dmRaw_, rawG_, INSERT_VALUES, rawL_);
+  sys::petscCheck(VecRestoreArray(rawG_, &raw), "VecRestoreArray");
+  if (medium) sys::petscCheck(VecRestoreArrayRead(medium->global(), &m), "VecRestoreArrayRead");
+  sys::petscCheck(VecRestoreArrayRead(cellPressure, &p), "VecRestoreArrayRead");
+  sys::petscCheck(VecRestoreArrayRead(cellVelocity, &u), "VecRestoreArrayRead");
+  sys::petscCheck(DMGlobalToLocal(dmRaw_, rawG_, INSERT_VALUES, rawL_), "DMGlobalToLocal");
 
   const auto N = grid_.cells();
   PetscScalar ****r, ****f;
-  DMDAVecGetArrayDOFRead(dmRaw_, rawL_, &r);
-  DMDAVecGetArrayDOF(dmF_, fG_, &f);
+  sys::petscCheck(DMDAVecGetArrayDOFRead(dmRaw_, rawL_, &r), "DMDAVecGetArrayDOFRead");
+  sys::petscCheck(DMDAVecGetArrayDOF(dmF_, fG_, &f), "DMDAVecGetArrayDOF");
   for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
     for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
       for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) {
@@ -89,10 +90,10 @@ void Interpolation::update(Vec cellVelocity, Vec cellPressure, const fvm::Medium
           }
         }
       }
-  DMDAVecRestoreArrayDOF(dmF_, fG_, &f);
-  DMDAVecRestoreArrayDOFRead(dmRaw_, rawL_, &r);
-  DMGlobalToLocal(dmF_, fG_, INSERT_VALUES, fL_);
-  DMDAVecGetArrayDOF(dmF_, fL_, &f_);
+  sys::petscCheck(DMDAVecRestoreArrayDOF(dmF_, fG_, &f), "DMDAVecRestoreArrayDOF");
+  sys::petscCheck(DMDAVecRestoreArrayDOFRead(dmRaw_, rawL_, &r), "DMDAVecRestoreArrayDOFRead");
+  sys::petscCheck(DMGlobalToLocal(dmF_, fG_, INSERT_VALUES, fL_), "DMGlobalToLocal");
+  sys::petscCheck(DMDAVecGetArrayDOF(dmF_, fL_, &f_), "DMDAVecGetArrayDOF");
 }
 
 double Interpolation::value(PetscInt i, PetscInt j, PetscInt k, int comp) const {

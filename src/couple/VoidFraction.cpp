@@ -1,4 +1,5 @@
 #include "couple/VoidFraction.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <stdexcept>
 
@@ -9,7 +10,7 @@ VoidFraction::VoidFraction(const mesh::Grid &grid, const VoidFractionParams &par
       spread_(grid, 1) {
   if (!(params.porosityFloor > 0 && params.porosityFloor < 1))
     throw std::invalid_argument("-couple_porosity_floor must lie in (0, 1)");
-  DMCreateGlobalVector(dep_.dm(), &seen_);
+  sys::petscCheck(DMCreateGlobalVector(dep_.dm(), &seen_), "DMCreateGlobalVector");
 }
 
 VoidFraction::~VoidFraction() { VecDestroy(&seen_); }
@@ -27,23 +28,23 @@ void VoidFraction::applyFloor(VoidFractionReport &rep) {
   double moved = 0;
   int sweep = 0;
   Vec ghosted;
-  DMGetLocalVector(dep_.dm(), &ghosted);
+  sys::petscCheck(DMGetLocalVector(dep_.dm(), &ghosted), "DMGetLocalVector");
   for (;; ++sweep) {
     // Neighbours' solid as the sweep starts (the room they have below the cap).
-    DMGlobalToLocal(dep_.dm(), seen_, INSERT_VALUES, ghosted);
+    sys::petscCheck(DMGlobalToLocal(dep_.dm(), seen_, INSERT_VALUES, ghosted), "DMGlobalToLocal");
     const PetscScalar ***g;
-    DMDAVecGetArrayRead(dep_.dm(), ghosted, &g);
+    sys::petscCheck(DMDAVecGetArrayRead(dep_.dm(), ghosted, &g), "DMDAVecGetArrayRead");
     PetscScalar ***s;
-    DMDAVecGetArray(dep_.dm(), seen_, &s);
+    sys::petscCheck(DMDAVecGetArray(dep_.dm(), seen_, &s), "DMDAVecGetArray");
     long over = 0, overAll = 0;
     for (PetscInt k = s0[2]; k < s0[2] + c[2]; ++k)
       for (PetscInt j = s0[1]; j < s0[1] + c[1]; ++j)
         for (PetscInt i = s0[0]; i < s0[0] + c[0]; ++i) over += s[k][j][i] > capTol;
-    MPI_Allreduce(&over, &overAll, 1, MPI_LONG, MPI_SUM, comm);
+    sys::petscCheck(MPI_Allreduce(&over, &overAll, 1, MPI_LONG, MPI_SUM, comm), "MPI_Allreduce");
     if (overAll == 0 || sweep == kMaxSweeps) {
-      DMDAVecRestoreArray(dep_.dm(), seen_, &s);
-      DMDAVecRestoreArrayRead(dep_.dm(), ghosted, &g);
-      DMRestoreLocalVector(dep_.dm(), &ghosted);
+      sys::petscCheck(DMDAVecRestoreArray(dep_.dm(), seen_, &s), "DMDAVecRestoreArray");
+      sys::petscCheck(DMDAVecRestoreArrayRead(dep_.dm(), ghosted, &g), "DMDAVecRestoreArrayRead");
+      sys::petscCheck(DMRestoreLocalVector(dep_.dm(), &ghosted), "DMRestoreLocalVector");
       if (overAll == 0) break;
       throw std::invalid_argument("-couple_porosity_floor " + std::to_string(params_.porosityFloor) + ": " +
                                   std::to_string(overAll) + " cells still hold more solid than 1 - floor after " +
@@ -84,15 +85,15 @@ void VoidFraction::applyFloor(VoidFractionReport &rep) {
           for (int q = 0; q < nn; ++q)
             *spread_.at(nb[q][0], nb[q][1], nb[q][2]) += total > 0 ? give * room[q] / total : give / nn;
         }
-    DMDAVecRestoreArray(dep_.dm(), seen_, &s);
-    DMDAVecRestoreArrayRead(dep_.dm(), ghosted, &g);
+    sys::petscCheck(DMDAVecRestoreArray(dep_.dm(), seen_, &s), "DMDAVecRestoreArray");
+    sys::petscCheck(DMDAVecRestoreArrayRead(dep_.dm(), ghosted, &g), "DMDAVecRestoreArrayRead");
     spread_.finish();
-    VecAXPY(seen_, 1.0, spread_.global());
+    sys::petscCheck(VecAXPY(seen_, 1.0, spread_.global()), "VecAXPY");
   }
   long hits = 0;
   for (char h : capped) hits += h;
-  MPI_Allreduce(&hits, &rep.floorHits, 1, MPI_LONG, MPI_SUM, comm);
-  MPI_Allreduce(&moved, &rep.floorMoved, 1, MPI_DOUBLE, MPI_SUM, comm);
+  sys::petscCheck(MPI_Allreduce(&hits, &rep.floorHits, 1, MPI_LONG, MPI_SUM, comm), "MPI_Allreduce");
+  sys::petscCheck(MPI_Allreduce(&moved, &rep.floorMoved, 1, MPI_DOUBLE, MPI_SUM, comm), "MPI_Allreduce");
   rep.floorSweeps = sweep;
 }
 
@@ -124,14 +125,14 @@ VoidFractionReport VoidFraction::compute(const ParticleView &pv, fvm::Medium &me
   dep_.finish();
 
   VoidFractionReport rep;
-  VecCopy(dep_.global(), seen_);
+  sys::petscCheck(VecCopy(dep_.global(), seen_), "VecCopy");
   applyFloor(rep);
   double local[2] = {0, 0}; // solid volume the fluid sees, particle volume
   double nmin = 1;
   for (int p = 0; p < n; ++p) local[1] += fp_.volume[p];
   const PetscScalar *s, *raw;
-  VecGetArrayRead(seen_, &s);
-  VecGetArrayRead(dep_.global(), &raw);
+  sys::petscCheck(VecGetArrayRead(seen_, &s), "VecGetArrayRead");
+  sys::petscCheck(VecGetArrayRead(dep_.global(), &raw), "VecGetArrayRead");
   PetscInt idx = 0;
   medium.forEachCell([&](double, double, double, PetscScalar *v) {
     nmin = std::min(nmin, 1.0 - raw[idx]);
@@ -148,11 +149,11 @@ VoidFractionReport VoidFraction::compute(const ParticleView &pv, fvm::Medium &me
       v[fvm::kMassSource] = -(nn - prev) / dt;
     }
   });
-  VecRestoreArrayRead(dep_.global(), &raw);
-  VecRestoreArrayRead(seen_, &s);
+  sys::petscCheck(VecRestoreArrayRead(dep_.global(), &raw), "VecRestoreArrayRead");
+  sys::petscCheck(VecRestoreArrayRead(seen_, &s), "VecRestoreArrayRead");
   double global[2];
-  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, comm);
-  MPI_Allreduce(&nmin, &rep.minPorosity, 1, MPI_DOUBLE, MPI_MIN, comm);
+  sys::petscCheck(MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, comm), "MPI_Allreduce");
+  sys::petscCheck(MPI_Allreduce(&nmin, &rep.minPorosity, 1, MPI_DOUBLE, MPI_MIN, comm), "MPI_Allreduce");
   rep.solidVolume = global[0];
   rep.particleVolume = global[1];
   return rep;
