@@ -1,6 +1,7 @@
 #include "io/Checkpoint.h"
 #include "io/RankZeroH5.h"
 #include "sys/Hdf5ErrorsOff.h"
+#include "sys/PetscError.h"
 #include <hdf5.h>
 #include <petscviewerhdf5.h>
 #include <fcntl.h>
@@ -24,7 +25,9 @@ const char *kFormat = "fibreperm-checkpoint-4";
 // Members in this order: PETSc's handler is pushed first and popped last.
 class QuietErrors {
   struct PetscErrorsReturned {
-    PetscErrorsReturned() { PetscPushErrorHandler(PetscReturnErrorHandler, nullptr); }
+    PetscErrorsReturned() {
+      sys::petscCheck(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr), "PetscPushErrorHandler");
+    }
     ~PetscErrorsReturned() { PetscPopErrorHandler(); }
   } petsc_;
   sys::Hdf5ErrorsOff hdf5_;
@@ -51,7 +54,7 @@ uint64_t localSum(const void *data, size_t words, size_t recordWords) {
 }
 uint64_t globalSum(MPI_Comm comm, uint64_t local) {
   uint64_t g = 0;
-  MPI_Allreduce(&local, &g, 1, MPI_UINT64_T, MPI_SUM, comm);
+  sys::petscCheck(MPI_Allreduce(&local, &g, 1, MPI_UINT64_T, MPI_SUM, comm), "MPI_Allreduce");
   return g;
 }
 std::string hex(uint64_t v) {
@@ -59,15 +62,39 @@ std::string hex(uint64_t v) {
   std::snprintf(b, sizeof b, "%016llx", (unsigned long long)v);
   return b;
 }
-uint64_t vecSum(MPI_Comm comm, Vec v) {
+// The checksum of v over comm into *sum; an error code, not an exception, so the reader
+// can report a failure as a damaged checkpoint.
+PetscErrorCode vecSum(MPI_Comm comm, Vec v, uint64_t *sum) {
   PetscInt n, bs;
-  VecGetLocalSize(v, &n);
-  VecGetBlockSize(v, &bs);
   const PetscScalar *a;
-  VecGetArrayRead(v, &a);
+  PetscFunctionBeginUser;
+  PetscCall(VecGetLocalSize(v, &n));
+  PetscCall(VecGetBlockSize(v, &bs));
+  PetscCall(VecGetArrayRead(v, &a));
   const uint64_t s = localSum(a, (size_t)n, (size_t)std::max<PetscInt>(bs, 1));
-  VecRestoreArrayRead(v, &a);
-  return globalSum(comm, s);
+  PetscCall(VecRestoreArrayRead(v, &a));
+  *sum = 0;
+  PetscCallMPI(MPI_Allreduce(&s, sum, 1, MPI_UINT64_T, MPI_SUM, comm));
+  PetscFunctionReturn(0);
+}
+
+// Every rank's copy of the whole of w, as bytes, into out.
+PetscErrorCode gatherAll(Vec w, std::vector<char> &out) {
+  PetscInt n;
+  Vec all;
+  VecScatter sc;
+  const PetscScalar *a;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetSize(w, &n));
+  PetscCall(VecScatterCreateToAll(w, &sc, &all));
+  PetscCall(VecScatterBegin(sc, w, all, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(sc, w, all, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecGetArrayRead(all, &a));
+  out.assign(reinterpret_cast<const char *>(a), reinterpret_cast<const char *>(a) + 8 * (size_t)n);
+  PetscCall(VecRestoreArrayRead(all, &a));
+  PetscCall(VecScatterDestroy(&sc));
+  PetscCall(VecDestroy(&all));
+  PetscFunctionReturn(0);
 }
 
 // The four record sets of dem::DemState, in file order (writer and reader share it).
@@ -79,8 +106,8 @@ template <class State> auto demBuffers(State &d) {
 } // namespace
 
 Checkpoint::Checkpoint(DM dmFluid, DM dmMedium) {
-  DMCreateGlobalVector(dmFluid, &fluid_);
-  DMCreateGlobalVector(dmMedium, &medium_);
+  sys::petscCheck(DMCreateGlobalVector(dmFluid, &fluid_), "DMCreateGlobalVector");
+  sys::petscCheck(DMCreateGlobalVector(dmMedium, &medium_), "DMCreateGlobalVector");
 }
 
 Checkpoint::~Checkpoint() {
@@ -89,8 +116,8 @@ Checkpoint::~Checkpoint() {
 }
 
 void Checkpoint::capture(const RunRecord &run, Vec fluid, Vec medium, const dem::DemSystem &dem) {
-  VecCopy(fluid, fluid_);
-  VecCopy(medium, medium_);
+  sys::petscCheck(VecCopy(fluid, fluid_), "VecCopy");
+  sys::petscCheck(VecCopy(medium, medium_), "VecCopy");
   run_ = run;
   dem_ = dem.saveState();
   captured_ = true;
@@ -98,7 +125,7 @@ void Checkpoint::capture(const RunRecord &run, Vec fluid, Vec medium, const dem:
 
 long long Checkpoint::write(MPI_Comm comm, const std::string &path) const {
   int rank;
-  MPI_Comm_rank(comm, &rank);
+  sys::petscCheck(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
   const std::string partial = path + ".partial";
   const dem::DemState &d = dem_;
   try {
@@ -110,9 +137,11 @@ long long Checkpoint::write(MPI_Comm comm, const std::string &path) const {
     f.group("/fluid");
     for (auto fv : {std::make_pair(std::string("state"), fluid_), std::make_pair(std::string("medium"), medium_)}) {
       DM dm;
-      VecGetDM(fv.second, &dm);
+      sys::petscCheck(VecGetDM(fv.second, &dm), "VecGetDM");
       f.dmda("/fluid/" + fv.first, dm, fv.second);
-      f.attribute("/", "checksum_fluid_" + fv.first, hex(vecSum(comm, fv.second)));
+      uint64_t sum;
+      sys::petscCheck(vecSum(comm, fv.second, &sum), "io::vecSum");
+      f.attribute("/", "checksum_fluid_" + fv.first, hex(sum));
     }
     // DEM records, bit-copied into doubles.
     f.group("/dem");
@@ -123,7 +152,7 @@ long long Checkpoint::write(MPI_Comm comm, const std::string &path) const {
       const std::vector<char> &buf = *bufs[k];
       const size_t words = buf.size() / 8, recWords = recBytes[k] / 8;
       long long mine = (long long)words, total = 0;
-      MPI_Allreduce(&mine, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
+      sys::petscCheck(MPI_Allreduce(&mine, &total, 1, MPI_LONG_LONG, MPI_SUM, comm), "MPI_Allreduce");
       f.attribute("/", std::string("records_") + kDemSets[k], recWords ? (double)(total / (long long)recWords) : 0.0);
       f.attribute("/", std::string("record_bytes_") + kDemSets[k], (double)recBytes[k]);
       f.attribute("/", std::string("checksum_dem_") + kDemSets[k],
@@ -160,9 +189,9 @@ long long Checkpoint::write(MPI_Comm comm, const std::string &path) const {
       ::close(dfd);
     }
   }
-  MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
-  MPI_Bcast(&err, 1, MPI_INT, 0, comm);
-  MPI_Bcast(&bytes, 1, MPI_LONG_LONG, 0, comm);
+  sys::petscCheck(MPI_Bcast(&ok, 1, MPI_INT, 0, comm), "MPI_Bcast");
+  sys::petscCheck(MPI_Bcast(&err, 1, MPI_INT, 0, comm), "MPI_Bcast");
+  sys::petscCheck(MPI_Bcast(&bytes, 1, MPI_LONG_LONG, 0, comm), "MPI_Bcast");
   if (!ok) throw IoError("cannot write " + path + " (moving " + partial + " over it): " + std::strerror(err));
   return bytes;
 }
@@ -178,9 +207,9 @@ herr_t collectName(hid_t, const char *name, const H5A_info_t *, void *out) {
 
 Restored readCheckpoint(MPI_Comm comm, const std::string &path, const RunRecord &current, Vec fluid, Vec medium) {
   int rank, exists = 0;
-  MPI_Comm_rank(comm, &rank);
+  sys::petscCheck(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
   if (rank == 0) exists = ::access(path.c_str(), R_OK) == 0;
-  MPI_Bcast(&exists, 1, MPI_INT, 0, comm);
+  sys::petscCheck(MPI_Bcast(&exists, 1, MPI_INT, 0, comm), "MPI_Bcast");
   if (!exists) throw CheckpointError("-restart " + path + ": no such readable file");
   Restored out;
   QuietErrors quiet;
@@ -197,8 +226,7 @@ Restored readCheckpoint(MPI_Comm comm, const std::string &path, const RunRecord 
     char *s = nullptr;
     if (PetscViewerHDF5ReadAttribute(v, "/", name.c_str(), PETSC_STRING, nullptr, &s) || !s) return false;
     value = s;
-    PetscFree(s);
-    return true;
+    return PetscFree(s) == 0;
   };
   auto readReal = [&](const std::string &name, double &value) {
     PetscBool has = PETSC_FALSE;
@@ -216,8 +244,8 @@ Restored readCheckpoint(MPI_Comm comm, const std::string &path, const RunRecord 
          "'): run again from the start");
   {
     PetscBool has = PETSC_FALSE;
-    PetscViewerHDF5HasAttribute(v, "/", "complete", &has);
-    if (!has) fail("incomplete: the run stopped while writing it");
+    if (PetscViewerHDF5HasAttribute(v, "/", "complete", &has) || !has)
+      fail("incomplete: the run stopped while writing it");
   }
   // Attribute names, then identity and clock.
   std::vector<std::string> names;
@@ -249,13 +277,15 @@ Restored readCheckpoint(MPI_Comm comm, const std::string &path, const RunRecord 
   // Fluid fields.
   if (PetscViewerHDF5PushGroup(v, "/fluid")) fail("no fluid group");
   for (auto fv : {std::make_pair("state", fluid), std::make_pair("medium", medium)}) {
-    PetscObjectSetName((PetscObject)fv.second, fv.first);
-    if (VecLoad(fv.second, v)) fail(std::string("fluid field '") + fv.first + "' unreadable (damaged or another grid)");
+    if (PetscObjectSetName((PetscObject)fv.second, fv.first) || VecLoad(fv.second, v))
+      fail(std::string("fluid field '") + fv.first + "' unreadable (damaged or another grid)");
     std::string want;
-    if (!readString(std::string("checksum_fluid_") + fv.first, want) || want != hex(vecSum(comm, fv.second)))
+    uint64_t sum = 0;
+    if (!readString(std::string("checksum_fluid_") + fv.first, want) || vecSum(comm, fv.second, &sum) ||
+        want != hex(sum))
       fail(std::string("fluid field '") + fv.first + "' fails its checksum (the file is damaged)");
   }
-  PetscViewerHDF5PopGroup(v);
+  if (PetscViewerHDF5PopGroup(v)) fail("cannot leave the fluid group");
   // DEM records: every rank reads all of them (DemSystem::restoreState keeps its own).
   if (PetscViewerHDF5PushGroup(v, "/dem")) fail("no dem group");
   const auto bufs = demBuffers(out.dem);
@@ -266,30 +296,19 @@ Restored readCheckpoint(MPI_Comm comm, const std::string &path, const RunRecord 
       fail(std::string("record count of '") + kDemSets[k] + "' missing (damaged)");
     if (k == 0) out.dem.particleRecordBytes = (size_t)rb;
     if (records > 0) {
-      Vec w, all;
-      VecScatter sc;
-      VecCreate(comm, &w);
-      PetscObjectSetName((PetscObject)w, kDemSets[k]);
-      if (VecLoad(w, v)) {
+      Vec w;
+      if (VecCreate(comm, &w)) fail(std::string("cannot make a vector for '") + kDemSets[k] + "'");
+      if (PetscObjectSetName((PetscObject)w, kDemSets[k]) || VecLoad(w, v)) {
         VecDestroy(&w);
         fail(std::string("'") + kDemSets[k] + "' records unreadable (damaged)");
       }
       PetscInt n;
-      VecGetSize(w, &n);
-      if ((double)n != records * rb / 8) {
+      if (VecGetSize(w, &n) || (double)n != records * rb / 8) {
         VecDestroy(&w);
         fail(std::string("'") + kDemSets[k] + "' has the wrong length (damaged)");
       }
-      VecScatterCreateToAll(w, &sc, &all);
-      VecScatterBegin(sc, w, all, INSERT_VALUES, SCATTER_FORWARD);
-      VecScatterEnd(sc, w, all, INSERT_VALUES, SCATTER_FORWARD);
-      const PetscScalar *a;
-      VecGetArrayRead(all, &a);
-      bufs[k]->assign(reinterpret_cast<const char *>(a), reinterpret_cast<const char *>(a) + 8 * (size_t)n);
-      VecRestoreArrayRead(all, &a);
-      VecScatterDestroy(&sc);
-      VecDestroy(&all);
-      VecDestroy(&w);
+      const PetscErrorCode gathered = gatherAll(w, *bufs[k]);
+      if (VecDestroy(&w) || gathered) fail(std::string("'") + kDemSets[k] + "' records cannot be gathered");
     }
     // Every rank holds the whole set: its checksum is the full sum (no reduction).
     std::string want;
@@ -303,8 +322,10 @@ Restored readCheckpoint(MPI_Comm comm, const std::string &path, const RunRecord 
     fail("DEM clock missing (damaged, or written by an older fibreperm)");
   out.dem.step = (long)step;
   out.dem.contactExclusionSpan = (long)span;
-  PetscViewerHDF5PopGroup(v);
-  PetscViewerDestroy(&v);
+  if (PetscViewerHDF5PopGroup(v)) fail("cannot leave the dem group");
+  PetscViewer closing = v;
+  v = nullptr; // fail() must not destroy it a second time
+  if (PetscViewerDestroy(&closing)) fail("cannot close the file");
   return out;
 }
 

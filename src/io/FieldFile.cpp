@@ -1,5 +1,6 @@
 #include "io/FieldFile.h"
 #include "io/TextFile.h"
+#include "sys/PetscError.h"
 
 namespace io {
 
@@ -7,8 +8,9 @@ std::vector<XdmfArray> writeFieldSets(RankZeroH5 &f, const std::string &group, c
   std::vector<XdmfArray> a;
   for (const auto &fs : fields) {
     PetscInt dof;
-    DMDAGetInfo(fs.dm, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &dof, nullptr, nullptr, nullptr,
-                nullptr, nullptr);
+    sys::petscCheck(DMDAGetInfo(fs.dm, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &dof, nullptr,
+                                nullptr, nullptr, nullptr, nullptr),
+                    "DMDAGetInfo");
     f.dmda(group + "/" + fs.name, fs.dm, fs.v);
     a.push_back({fs.name, (int)dof});
   }

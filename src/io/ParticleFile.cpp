@@ -1,5 +1,6 @@
 #include "io/ParticleFile.h"
 #include "io/TextFile.h"
+#include "sys/PetscError.h"
 #include <stdexcept>
 
 namespace io {
@@ -26,7 +27,7 @@ void writeParticleFile(MPI_Comm comm, const std::string &dir, const std::string 
   for (const auto &c : columns) hasPosition = hasPosition || (c.name == "position" && c.width == 3);
   if (!hasPosition) throw std::logic_error("writeParticleFile: no position column");
   long long total = 0;
-  MPI_Allreduce(&n, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
+  sys::petscCheck(MPI_Allreduce(&n, &total, 1, MPI_LONG_LONG, MPI_SUM, comm), "MPI_Allreduce");
   std::vector<XdmfArray> a;
   {
     RankZeroH5 f(comm, dir + "/" + stem + ".h5");

@@ -1,4 +1,5 @@
 #include "io/RankZeroH5.h"
+#include "sys/PetscError.h"
 #include <hdf5.h>
 #include <petscdmda.h>
 #include <algorithm>
@@ -39,8 +40,8 @@ std::string lastSystemError() {
 }
 
 RankZeroH5::RankZeroH5(MPI_Comm comm, const std::string &path, Mode mode) : comm_(comm), path_(path) {
-  MPI_Comm_rank(comm, &rank_);
-  MPI_Comm_size(comm, &size_);
+  sys::petscCheck(MPI_Comm_rank(comm, &rank_), "MPI_Comm_rank");
+  sys::petscCheck(MPI_Comm_size(comm, &size_), "MPI_Comm_size");
   bool ok = true;
   if (rank_ == 0) {
     errorsOff_.emplace();
@@ -105,14 +106,14 @@ bool RankZeroH5::closeDataset(long long set, long long space) {
 void RankZeroH5::agree(bool ok, const std::string &what) {
   note(ok);
   int good = ok ? 1 : 0;
-  MPI_Bcast(&good, 1, MPI_INT, 0, comm_);
+  sys::petscCheck(MPI_Bcast(&good, 1, MPI_INT, 0, comm_), "MPI_Bcast");
   if (good) return;
   std::string msg;
   if (rank_ == 0) msg = "cannot write " + path_ + " (" + what + "): " + why_;
   int len = (int)msg.size();
-  MPI_Bcast(&len, 1, MPI_INT, 0, comm_);
+  sys::petscCheck(MPI_Bcast(&len, 1, MPI_INT, 0, comm_), "MPI_Bcast");
   msg.resize((size_t)len);
-  MPI_Bcast(&msg[0], len, MPI_CHAR, 0, comm_);
+  sys::petscCheck(MPI_Bcast(&msg[0], len, MPI_CHAR, 0, comm_), "MPI_Bcast");
   throw IoError(msg);
 }
 
@@ -168,15 +169,18 @@ void RankZeroH5::attribute(const std::string &parent, const std::string &name, c
 
 void RankZeroH5::dmda(const std::string &name, DM dm, Vec v) {
   PetscInt M, N, P, dof;
-  DMDAGetInfo(dm, nullptr, &M, &N, &P, nullptr, nullptr, nullptr, &dof, nullptr, nullptr, nullptr, nullptr, nullptr);
+  sys::petscCheck(DMDAGetInfo(dm, nullptr, &M, &N, &P, nullptr, nullptr, nullptr, &dof, nullptr, nullptr, nullptr,
+                              nullptr, nullptr),
+                  "DMDAGetInfo");
   PetscInt c[6]; // corner and extent of this rank's box: x y z, then xm ym zm
-  DMDAGetCorners(dm, &c[0], &c[1], &c[2], &c[3], &c[4], &c[5]);
+  sys::petscCheck(DMDAGetCorners(dm, &c[0], &c[1], &c[2], &c[3], &c[4], &c[5]), "DMDAGetCorners");
   const PetscScalar *a;
-  VecGetArrayRead(v, &a); // the owned box, x fastest, dof innermost: the dataset's order
+  // The owned box, x fastest, dof innermost: the dataset's order.
+  sys::petscCheck(VecGetArrayRead(v, &a), "VecGetArrayRead");
   bool ok = true;
   if (rank_ != 0) {
-    MPI_Send(c, 6, MPIU_INT, 0, 0, comm_);
-    MPI_Send(a, (int)(c[3] * c[4] * c[5] * dof), MPI_DOUBLE, 0, 1, comm_);
+    sys::petscCheck(MPI_Send(c, 6, MPIU_INT, 0, 0, comm_), "MPI_Send");
+    sys::petscCheck(MPI_Send(a, (int)(c[3] * c[4] * c[5] * dof), MPI_DOUBLE, 0, 1, comm_), "MPI_Send");
   } else {
     errno = 0;
     const unsigned long long dims[4] = {(unsigned long long)P, (unsigned long long)N, (unsigned long long)M,
@@ -191,9 +195,9 @@ void RankZeroH5::dmda(const std::string &name, DM dm, Vec v) {
       PetscInt b[6];
       const PetscScalar *data = a;
       if (r != 0) {
-        MPI_Recv(b, 6, MPIU_INT, r, 0, comm_, MPI_STATUS_IGNORE);
+        sys::petscCheck(MPI_Recv(b, 6, MPIU_INT, r, 0, comm_, MPI_STATUS_IGNORE), "MPI_Recv");
         box.resize((size_t)(b[3] * b[4] * b[5] * dof));
-        MPI_Recv(box.data(), (int)box.size(), MPI_DOUBLE, r, 1, comm_, MPI_STATUS_IGNORE);
+        sys::petscCheck(MPI_Recv(box.data(), (int)box.size(), MPI_DOUBLE, r, 1, comm_, MPI_STATUS_IGNORE), "MPI_Recv");
         data = box.data();
       } else
         std::copy(c, c + 6, b);
@@ -206,7 +210,7 @@ void RankZeroH5::dmda(const std::string &name, DM dm, Vec v) {
     }
     ok = closeDataset(set, space) && ok;
   }
-  VecRestoreArrayRead(v, &a);
+  sys::petscCheck(VecRestoreArrayRead(v, &a), "VecRestoreArrayRead");
   agree(ok, "dataset " + name);
 }
 
@@ -221,16 +225,16 @@ void RankZeroH5::rows(const std::string &name, const long long *data, long long 
 void RankZeroH5::rowsOf(const std::string &name, const void *data, long long rows, int columns, size_t bytes,
                         MPI_Datatype mpi, long long type) {
   std::vector<long long> counts(rank_ == 0 ? size_ : 0);
-  MPI_Gather(&rows, 1, MPI_LONG_LONG, counts.data(), 1, MPI_LONG_LONG, 0, comm_);
+  sys::petscCheck(MPI_Gather(&rows, 1, MPI_LONG_LONG, counts.data(), 1, MPI_LONG_LONG, 0, comm_), "MPI_Gather");
   long long total = 0;
   for (long long n : counts) total += n;
-  MPI_Bcast(&total, 1, MPI_LONG_LONG, 0, comm_);
+  sys::petscCheck(MPI_Bcast(&total, 1, MPI_LONG_LONG, 0, comm_), "MPI_Bcast");
   const char *mine = static_cast<const char *>(data);
   bool ok = true;
   if (rank_ != 0) {
     const long long piece = kPieceRows * columns;
     for (long long at = 0, words = rows * columns; at < words; at += piece)
-      MPI_Send(mine + at * bytes, (int)std::min(piece, words - at), mpi, 0, 2, comm_);
+      sys::petscCheck(MPI_Send(mine + at * bytes, (int)std::min(piece, words - at), mpi, 0, 2, comm_), "MPI_Send");
   } else {
     errno = 0;
     const unsigned long long dims[2] = {(unsigned long long)total, (unsigned long long)columns};
@@ -248,7 +252,7 @@ void RankZeroH5::rowsOf(const std::string &name, const void *data, long long row
         const char *src = mine + at * bytes;
         if (r != 0) {
           buffer.resize((size_t)n * bytes);
-          MPI_Recv(buffer.data(), (int)n, mpi, r, 2, comm_, MPI_STATUS_IGNORE);
+          sys::petscCheck(MPI_Recv(buffer.data(), (int)n, mpi, r, 2, comm_, MPI_STATUS_IGNORE), "MPI_Recv");
           src = buffer.data();
         }
         if (!ok) continue;

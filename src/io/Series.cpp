@@ -1,6 +1,7 @@
 #include "io/Series.h"
 #include "io/TextFile.h"
 #include "io/Xdmf.h"
+#include "sys/PetscError.h"
 #include <hdf5.h>
 #include <algorithm>
 #include <cstdio>
@@ -46,7 +47,7 @@ herr_t collect(hid_t, const char *name, const H5L_info_t *, void *out) {
 Series::Series(MPI_Comm comm, const std::string &dir, const std::string &stem, double keepUntil)
     : comm_(comm), dir_(dir), stem_(stem), h5_(dir + "/" + stem + ".h5") {
   int rank;
-  MPI_Comm_rank(comm, &rank);
+  sys::petscCheck(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
   RankZeroH5 f(comm, h5_, keepUntil >= 0 ? RankZeroH5::Mode::Append : RankZeroH5::Mode::Create);
   // Rank 0 reads the steps the file holds; the ones after keepUntil go.
   std::vector<std::string> drop;
@@ -65,23 +66,23 @@ Series::Series(MPI_Comm comm, const std::string &dir, const std::string &stem, d
         drop.push_back(kv.second);
     }
   }
-  MPI_Bcast(&listed, 1, MPI_INT, 0, comm);
+  sys::petscCheck(MPI_Bcast(&listed, 1, MPI_INT, 0, comm), "MPI_Bcast");
   if (!listed) // a partial listing would keep steps it did not see next to new ones
     throw IoError("cannot list the steps of " + h5_ + " (damaged): move it away to start a new series");
   int n = (int)drop.size();
-  MPI_Bcast(&n, 1, MPI_INT, 0, comm);
+  sys::petscCheck(MPI_Bcast(&n, 1, MPI_INT, 0, comm), "MPI_Bcast");
   for (int i = 0; i < n; ++i) {
     std::string name = rank == 0 ? drop[i] : std::string();
     int len = (int)name.size();
-    MPI_Bcast(&len, 1, MPI_INT, 0, comm);
+    sys::petscCheck(MPI_Bcast(&len, 1, MPI_INT, 0, comm), "MPI_Bcast");
     name.resize((size_t)len);
-    MPI_Bcast(&name[0], len, MPI_CHAR, 0, comm);
+    sys::petscCheck(MPI_Bcast(&name[0], len, MPI_CHAR, 0, comm), "MPI_Bcast");
     f.remove(name);
   }
   int counts[2] = {(int)times_.size(), next_};
-  MPI_Bcast(counts, 2, MPI_INT, 0, comm);
+  sys::petscCheck(MPI_Bcast(counts, 2, MPI_INT, 0, comm), "MPI_Bcast");
   times_.resize((size_t)counts[0]);
-  MPI_Bcast(times_.data(), counts[0], MPI_DOUBLE, 0, comm);
+  sys::petscCheck(MPI_Bcast(times_.data(), counts[0], MPI_DOUBLE, 0, comm), "MPI_Bcast");
   next_ = counts[1];
   kept_ = counts[0];
   f.close();

@@ -1,5 +1,6 @@
 #include "io/TextFile.h"
 #include "io/RankZeroH5.h"
+#include "sys/PetscError.h"
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -8,7 +9,7 @@ namespace io {
 
 void writeTextFile(MPI_Comm comm, const std::string &path, const std::string &text) {
   int rank;
-  MPI_Comm_rank(comm, &rank);
+  sys::petscCheck(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
   std::string why;
   if (rank == 0) {
     const std::string tmp = path + ".tmp";
@@ -25,10 +26,10 @@ void writeTextFile(MPI_Comm comm, const std::string &path, const std::string &te
 
 void shareFailure(MPI_Comm comm, std::string why, const std::string &path) {
   int len = (int)why.size();
-  MPI_Bcast(&len, 1, MPI_INT, 0, comm);
+  sys::petscCheck(MPI_Bcast(&len, 1, MPI_INT, 0, comm), "MPI_Bcast");
   if (!len) return;
   why.resize((size_t)len);
-  MPI_Bcast(&why[0], len, MPI_CHAR, 0, comm);
+  sys::petscCheck(MPI_Bcast(&why[0], len, MPI_CHAR, 0, comm), "MPI_Bcast");
   throw IoError("cannot write " + path + ": " + why);
 }
 
