@@ -82,6 +82,8 @@ refuse $C "-bond_radius_ratio" -bond_radius_ratio 1.5
 refuse $C "-cantilever_clamped_spheres" -cantilever_clamped_spheres 0
 refuse $C "-damping_coefficient" -damping_coefficient 2
 refuse $S "-zone_porosity" -zone_porosity 2
+refuse $B "-contact_model" -contact_model coulomb
+refuse $B "-contact_normal_stiffness" -contact_model linear_spring_dashpot
 # --- an option of another scene
 refuse $T "-inlet_velocity" -inlet_velocity 0.01
 refuse $C "-restart" -restart "$work/none.h5"

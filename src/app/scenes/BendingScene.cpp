@@ -41,6 +41,7 @@ void BendingScene::readOptions(OptionReader &opt) {
   bundle_.readVoidFraction(opt);
   coupling_.readCoupling(opt);
   damping_ = readDampingCoefficient(opt);
+  contact_ = readContactParams(opt);
   opt.group("Checkpoint and restart");
   ckInterval_ = opt.real("-checkpoint_interval", 0.0, "s",
                          "simulated time between checkpoints (DIR/checkpoint.h5, replaced atomically; one more at the "
@@ -77,6 +78,7 @@ void BendingScene::setup(RunContext &ctx) {
   cfg.damping = fx.has("damping");
   cfg.dampingCoefficient = damping_;
   cfg.bond = fibre_.bond;
+  cfg.contact = contact_;
   cfg.dtSafety = fibre_.dtSafety;
   dem_ = std::make_unique<dem::DemSystem>(grid_->decomposition(), cfg);
   couple::FrozenCoupling::addFields(dem_->particles());

@@ -94,6 +94,7 @@ private:
 
   FluidSetup set_;
   FibreSetup fibre_;
+  dem::ContactParams contact_;
   CouplingSetup coupling_;
   double ckInterval_ = 0, startTime_ = 0;
   std::string restart_;
