@@ -178,7 +178,7 @@ double BrinkmanSchur::measureOseenShare(const double *por, const double *res, do
   if (convRate_ <= 0) return 0;
   const double rho = fluid_.density;
   PetscInt gs[3], gm[3];
-  DMDAGetGhostCorners(dm1_, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
+  sys::petscCheck(DMDAGetGhostCorners(dm1_, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]), "DMDAGetGhostCorners");
   const PetscInt stride[3] = {1, gm[0], gm[0] * gm[1]};
   const auto s = grid_.ownedStart(), c = grid_.ownedCount();
   const Boundary bnd(grid_);
@@ -197,7 +197,7 @@ double BrinkmanSchur::measureOseenShare(const double *por, const double *res, do
         }
       }
   double all = share;
-  MPI_Allreduce(&share, &all, 1, MPI_DOUBLE, MPI_MAX, grid_.decomposition().comm());
+  sys::petscCheck(MPI_Allreduce(&share, &all, 1, MPI_DOUBLE, MPI_MAX, grid_.decomposition().comm()), "MPI_Allreduce");
   return all;
 }
 
@@ -206,22 +206,22 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   // Per ghosted cell (the medium's layout is dm1_'s with kMediumDof): porosity, beta and
   // the series resistance beta/n^2, so each face costs one division.
   PetscInt gs[3], gm[3];
-  DMDAGetGhostCorners(dm1_, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
+  sys::petscCheck(DMDAGetGhostCorners(dm1_, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]), "DMDAGetGhostCorners");
   const size_t nghost = (size_t)gm[0] * gm[1] * gm[2];
   sys::LargePageVector<double> por(nghost), res(nghost), beta(nghost);
   {
     PetscInt len;
-    VecGetLocalSize(mediumLocal, &len);
+    sys::petscCheck(VecGetLocalSize(mediumLocal, &len), "VecGetLocalSize");
     if ((size_t)len != nghost * kMediumDof) throw std::logic_error("BrinkmanSchur: the medium is not on the grid's ghosted layout");
     const PetscScalar *mv;
-    VecGetArrayRead(mediumLocal, &mv);
+    sys::petscCheck(VecGetArrayRead(mediumLocal, &mv), "VecGetArrayRead");
     for (size_t g = 0; g < nghost; ++g) {
       const double n = mv[g * kMediumDof + kN];
       por[g] = n;
       beta[g] = mv[g * kMediumDof + kBeta];
       res[g] = beta[g] / (n * n);
     }
-    VecRestoreArrayRead(mediumLocal, &mv);
+    sys::petscCheck(VecRestoreArrayRead(mediumLocal, &mv), "VecRestoreArrayRead");
   }
   // Where the Oseen reaction is under kOseenNegligible of every face coefficient, L is
   // spectrally that close to the operator without it; leaving it out then makes L the
@@ -234,12 +234,12 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   // Rows in owned (global) order, columns global and sorted: the first update creates
   // L's storage from them (no insertion); later ones overwrite the same pattern.
   ISLocalToGlobalMapping l2g;
-  DMGetLocalToGlobalMapping(dm1_, &l2g);
+  sys::petscCheck(DMGetLocalToGlobalMapping(dm1_, &l2g), "DMGetLocalToGlobalMapping");
   const PetscInt *globalOf; // ghosted local cell -> global index
-  ISLocalToGlobalMappingGetIndices(l2g, &globalOf);
+  sys::petscCheck(ISLocalToGlobalMappingGetIndices(l2g, &globalOf), "ISLocalToGlobalMappingGetIndices");
   PetscInt nloc, rstart;
-  VecGetLocalSize(diag_, &nloc);
-  VecGetOwnershipRange(diag_, &rstart, nullptr);
+  sys::petscCheck(VecGetLocalSize(diag_, &nloc), "VecGetLocalSize");
+  sys::petscCheck(VecGetOwnershipRange(diag_, &rstart, nullptr), "VecGetOwnershipRange");
   sys::LargePageVector<PetscInt> ia(nloc + 1, 0), ja, jl; // jl: the same columns, ghosted local (structured L)
   sys::LargePageVector<PetscScalar> va;
   ja.reserve((size_t)nloc * 7);
@@ -247,8 +247,8 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
   va.reserve((size_t)nloc * 7);
   double contrast = 1; // largest ratio of two face coefficients of one cell
   PetscScalar ***dg, ***sc;
-  DMDAVecGetArray(dm1_, diag_, &dg);
-  DMDAVecGetArray(dm1_, scale_, &sc);
+  sys::petscCheck(DMDAVecGetArray(dm1_, diag_, &dg), "DMDAVecGetArray");
+  sys::petscCheck(DMDAVecGetArray(dm1_, scale_, &sc), "DMDAVecGetArray");
   double h[3] = {grid_.h(0), grid_.h(1), grid_.h(2)};
   auto s = grid_.ownedStart(), c = grid_.ownedCount();
   const Boundary bnd(grid_);
@@ -303,12 +303,13 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
         dg[k][j][i] = mu / por[lc];
         sc[k][j][i] = continuityScale(fluid_, h, por[lc], beta[lc], dt);
       }
-  ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf);
-  DMDAVecRestoreArray(dm1_, diag_, &dg);
-  DMDAVecRestoreArray(dm1_, scale_, &sc);
+  sys::petscCheck(ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf), "ISLocalToGlobalMappingRestoreIndices");
+  sys::petscCheck(DMDAVecRestoreArray(dm1_, diag_, &dg), "DMDAVecRestoreArray");
+  sys::petscCheck(DMDAVecRestoreArray(dm1_, scale_, &sc), "DMDAVecRestoreArray");
   if (!L_) {
     double all = contrast;
-    MPI_Allreduce(&contrast, &all, 1, MPI_DOUBLE, MPI_MAX, grid_.decomposition().comm());
+    sys::petscCheck(MPI_Allreduce(&contrast, &all, 1, MPI_DOUBLE, MPI_MAX, grid_.decomposition().comm()),
+                    "MPI_Allreduce");
     chooseInnerPreconditioner(all);
   }
   if (innerPc_ == PCPFMG) { // structured storage: rows by local (ghosted) index, the stencil from the columns
@@ -317,27 +318,30 @@ void BrinkmanSchur::update(Vec mediumLocal, double dt) {
       for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
         for (PetscInt i = s[0]; i < s[0] + c[0]; ++i, ++row) {
           const PetscInt idx[3] = {i, j, k}, lc = local(idx);
-          MatSetValuesLocal(L_, 1, &lc, ia[row + 1] - ia[row], jl.data() + ia[row], va.data() + ia[row], INSERT_VALUES);
+          sys::petscCheck(MatSetValuesLocal(L_, 1, &lc, ia[row + 1] - ia[row], jl.data() + ia[row], va.data() + ia[row],
+                                            INSERT_VALUES),
+                          "MatSetValuesLocal");
         }
-    MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY);
-    MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY);
+    sys::petscCheck(MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+    sys::petscCheck(MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
   } else if (!filled_) { // storage from the rows (the call that does not match L's type is a no-op)
-    MatSeqAIJSetPreallocationCSR(L_, ia.data(), ja.data(), va.data());
-    MatMPIAIJSetPreallocationCSR(L_, ia.data(), ja.data(), va.data());
-    MatSetOption(L_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);
+    sys::petscCheck(MatSeqAIJSetPreallocationCSR(L_, ia.data(), ja.data(), va.data()), "MatSeqAIJSetPreallocationCSR");
+    sys::petscCheck(MatMPIAIJSetPreallocationCSR(L_, ia.data(), ja.data(), va.data()), "MatMPIAIJSetPreallocationCSR");
+    sys::petscCheck(MatSetOption(L_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
     filled_ = true;
   } else {
     for (PetscInt r = 0; r < nloc; ++r) {
       const PetscInt g = rstart + r;
-      MatSetValues(L_, 1, &g, ia[r + 1] - ia[r], ja.data() + ia[r], va.data() + ia[r], INSERT_VALUES);
+      sys::petscCheck(MatSetValues(L_, 1, &g, ia[r + 1] - ia[r], ja.data() + ia[r], va.data() + ia[r], INSERT_VALUES),
+                      "MatSetValues");
     }
-    MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY);
-    MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY);
+    sys::petscCheck(MatAssemblyBegin(L_, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+    sys::petscCheck(MatAssemblyEnd(L_, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
   }
-  KSPSetOperators(inner_, L_, L_);
+  sys::petscCheck(KSPSetOperators(inner_, L_, L_), "KSPSetOperators");
   // Set up now, not at the first application: PCMG reads its level options
   // (-pressure_mg_levels_*) here, before the run checks for unused options.
-  KSPSetUp(inner_);
+  sys::petscCheck(KSPSetUp(inner_), "KSPSetUp");
 }
 
 PetscErrorCode BrinkmanSchur::attach(PC pc) {

@@ -3,6 +3,7 @@
 #include "fvm/Medium.h"
 #include "fvm/Slots.h"
 #include "mesh/GhostedCells.h"
+#include "sys/PetscError.h"
 #include <vector>
 
 namespace fvm {
@@ -23,13 +24,14 @@ struct DarcyStart::FaceMobility {
 DarcyStart::DarcyStart(const mesh::Grid &grid, const StaggeredAssembler &asmb, double pfmgContrast, double rtol,
                        int maxIt)
     : grid_(grid), asm_(asmb), pfmgContrast_(pfmgContrast) {
-  KSPCreate(grid_.decomposition().comm(), &ksp_);
-  KSPSetOptionsPrefix(ksp_, "darcy_");
-  KSPSetType(ksp_, KSPCG);
-  KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED);
-  KSPSetTolerances(ksp_, rtol, 0.0, PETSC_DEFAULT, maxIt);
-  KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE); // the plane-averaged solution (planeAveragedGuess)
-  KSPSetFromOptions(ksp_);
+  sys::petscCheck(KSPCreate(grid_.decomposition().comm(), &ksp_), "KSPCreate");
+  sys::petscCheck(KSPSetOptionsPrefix(ksp_, "darcy_"), "KSPSetOptionsPrefix");
+  sys::petscCheck(KSPSetType(ksp_, KSPCG), "KSPSetType");
+  sys::petscCheck(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+  sys::petscCheck(KSPSetTolerances(ksp_, rtol, 0.0, PETSC_DEFAULT, maxIt), "KSPSetTolerances");
+  // the plane-averaged solution (planeAveragedGuess)
+  sys::petscCheck(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE), "KSPSetInitialGuessNonzero");
+  sys::petscCheck(KSPSetFromOptions(ksp_), "KSPSetFromOptions");
 }
 
 DarcyStart::~DarcyStart() { KSPDestroy(&ksp_); }
@@ -48,7 +50,7 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
   const BrinkmanSchur &darcy = *shared;
   Mat L = darcy.operatorL();
   Vec p, s;
-  MatCreateVecs(L, &p, &s);
+  sys::petscCheck(MatCreateVecs(L, &p, &s), "MatCreateVecs");
 
   const mesh::GhostedCells G(grid_);
   const Boundary bnd(grid_);
@@ -56,7 +58,7 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
   const double h[3] = {grid_.h(0), grid_.h(1), grid_.h(2)};
   const FlowBoundary &bc = asm_.boundary();
   const PetscScalar *med;
-  VecGetArrayRead(mediumLocal, &med);
+  sys::petscCheck(VecGetArrayRead(mediumLocal, &med), "VecGetArrayRead");
   const FaceMobility w{med, darcy};
   auto n = [&w](PetscInt lc) { return w.n(lc); };
   const PetscInt nx = G.N[0];
@@ -69,7 +71,7 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
     // s: the cell's net outflow must equal q V; the inlet face brings U_inlet(y, z), the
     // outlet face (p_out at h/2, as in L) adds 2 w p_out / h^2.
     PetscScalar *sv;
-    VecGetArrayWrite(s, &sv);
+    sys::petscCheck(VecGetArrayWrite(s, &sv), "VecGetArrayWrite");
     PetscInt row = 0;
     for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
       for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
@@ -87,26 +89,28 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
           sv[row] = v;
           source[i] += v;
         }
-    VecRestoreArrayWrite(s, &sv);
+    sys::petscCheck(VecRestoreArrayWrite(s, &sv), "VecRestoreArrayWrite");
   }
-  MPI_Allreduce(MPI_IN_PLACE, sums.data(), (int)sums.size(), MPI_DOUBLE, MPI_SUM, grid_.decomposition().comm());
+  sys::petscCheck(
+      MPI_Allreduce(MPI_IN_PLACE, sums.data(), (int)sums.size(), MPI_DOUBLE, MPI_SUM, grid_.decomposition().comm()),
+      "MPI_Allreduce");
   planeAveragedGuess(face, outlet, source, p);
   PC pc;
-  KSPGetPC(darcy.inner(), &pc);
-  KSPSetPC(ksp_, pc); // set up by update(); L has not changed since
-  KSPSetOperators(ksp_, L, L);
+  sys::petscCheck(KSPGetPC(darcy.inner(), &pc), "KSPGetPC");
+  sys::petscCheck(KSPSetPC(ksp_, pc), "KSPSetPC"); // set up by update(); L has not changed since
+  sys::petscCheck(KSPSetOperators(ksp_, L, L), "KSPSetOperators");
   const PetscErrorCode ierr = KSPSolve(ksp_, s, p);
   KSPConvergedReason reason = KSP_DIVERGED_PC_FAILED;
   PetscInt its = 0;
   if (!ierr) {
-    KSPGetConvergedReason(ksp_, &reason);
-    KSPGetIterationNumber(ksp_, &its);
+    sys::petscCheck(KSPGetConvergedReason(ksp_, &reason), "KSPGetConvergedReason");
+    sys::petscCheck(KSPGetIterationNumber(ksp_, &its), "KSPGetIterationNumber");
   }
   { // let go of L and the preconditioner, which belong to the Schur block (KSPReset would reset a shared PC)
     PC none;
-    PCCreate(grid_.decomposition().comm(), &none);
-    KSPSetPC(ksp_, none);
-    PCDestroy(&none);
+    sys::petscCheck(PCCreate(grid_.decomposition().comm(), &none), "PCCreate");
+    sys::petscCheck(KSPSetPC(ksp_, none), "KSPSetPC");
+    sys::petscCheck(PCDestroy(&none), "PCDestroy");
   }
   out.iterations = (int)its;
   out.converged = !ierr && reason > 0;
@@ -115,25 +119,25 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
     // ghosted): n_f u_f = -w_f (p_hi - p_lo) / h; the outlet face against p_out at h/2;
     // wall-normal faces (the dummies) 0.
     DM dm = grid_.dm();
-    VecSet(state, 0.0);
+    sys::petscCheck(VecSet(state, 0.0), "VecSet");
     {
       PetscScalar *x;
       const PetscScalar *pv;
       PetscInt np;
-      VecGetLocalSize(p, &np);
-      VecGetArray(state, &x);
-      VecGetArrayRead(p, &pv);
+      sys::petscCheck(VecGetLocalSize(p, &np), "VecGetLocalSize");
+      sys::petscCheck(VecGetArray(state, &x), "VecGetArray");
+      sys::petscCheck(VecGetArrayRead(p, &pv), "VecGetArrayRead");
       for (PetscInt c = 0; c < np; ++c) x[slotIndex(c, kSlotP)] = pv[c];
-      VecRestoreArrayRead(p, &pv);
-      VecRestoreArray(state, &x);
+      sys::petscCheck(VecRestoreArrayRead(p, &pv), "VecRestoreArrayRead");
+      sys::petscCheck(VecRestoreArray(state, &x), "VecRestoreArray");
     }
     Vec local;
-    DMGetLocalVector(dm, &local);
-    DMGlobalToLocal(dm, state, INSERT_VALUES, local);
+    sys::petscCheck(DMGetLocalVector(dm, &local), "DMGetLocalVector");
+    sys::petscCheck(DMGlobalToLocal(dm, state, INSERT_VALUES, local), "DMGlobalToLocal");
     const PetscScalar *xl;
     PetscScalar *x;
-    VecGetArrayRead(local, &xl);
-    VecGetArray(state, &x);
+    sys::petscCheck(VecGetArrayRead(local, &xl), "VecGetArrayRead");
+    sys::petscCheck(VecGetArray(state, &x), "VecGetArray");
     PetscInt cell = 0;
     for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
       for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
@@ -154,13 +158,13 @@ DarcyStart::Result DarcyStart::compute(Vec mediumLocal, Vec state, const Brinkma
             x[slotIndex(cell, c)] = u;
           }
         }
-    VecRestoreArray(state, &x);
-    VecRestoreArrayRead(local, &xl);
-    DMRestoreLocalVector(dm, &local);
+    sys::petscCheck(VecRestoreArray(state, &x), "VecRestoreArray");
+    sys::petscCheck(VecRestoreArrayRead(local, &xl), "VecRestoreArrayRead");
+    sys::petscCheck(DMRestoreLocalVector(dm, &local), "DMRestoreLocalVector");
   }
-  VecRestoreArrayRead(mediumLocal, &med);
-  VecDestroy(&p);
-  VecDestroy(&s);
+  sys::petscCheck(VecRestoreArrayRead(mediumLocal, &med), "VecRestoreArrayRead");
+  sys::petscCheck(VecDestroy(&p), "VecDestroy");
+  sys::petscCheck(VecDestroy(&s), "VecDestroy");
   return out;
 }
 
@@ -185,12 +189,12 @@ void DarcyStart::planeAveragedGuess(const double *face, const double *outlet, co
   }
   for (PetscInt i = nx - 1; i >= 0; --i) P[i] = rhs[i] + (i + 1 < nx ? up[i] * P[i + 1] : 0.0);
   PetscScalar *pv;
-  VecGetArrayWrite(p, &pv);
+  sys::petscCheck(VecGetArrayWrite(p, &pv), "VecGetArrayWrite");
   PetscInt row = 0;
   for (PetscInt k = st[2]; k < st[2] + cnt[2]; ++k)
     for (PetscInt j = st[1]; j < st[1] + cnt[1]; ++j)
       for (PetscInt i = st[0]; i < st[0] + cnt[0]; ++i) pv[row++] = P[i];
-  VecRestoreArrayWrite(p, &pv);
+  sys::petscCheck(VecRestoreArrayWrite(p, &pv), "VecRestoreArrayWrite");
 }
 
 } // namespace fvm

@@ -2,6 +2,7 @@
 #include "fvm/Boundary.h"
 #include "fvm/Slots.h"
 #include "mesh/GhostedCells.h"
+#include "sys/PetscError.h"
 #include <cmath>
 
 namespace fvm {
@@ -10,13 +11,14 @@ std::vector<double> planeMeanPressure(const mesh::Grid &grid, Vec state) {
   const auto N = grid.cells();
   std::vector<double> sum(N[0], 0.0), out(N[0], 0.0);
   PetscScalar ****x;
-  DMDAVecGetArrayDOFRead(grid.dm(), state, &x);
+  sys::petscCheck(DMDAVecGetArrayDOFRead(grid.dm(), state, &x), "DMDAVecGetArrayDOFRead");
   auto s = grid.ownedStart(), c = grid.ownedCount();
   for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
     for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
       for (PetscInt i = s[0]; i < s[0] + c[0]; ++i) sum[i] += x[k][j][i][3];
-  DMDAVecRestoreArrayDOFRead(grid.dm(), state, &x);
-  MPI_Allreduce(sum.data(), out.data(), N[0], MPI_DOUBLE, MPI_SUM, grid.decomposition().comm());
+  sys::petscCheck(DMDAVecRestoreArrayDOFRead(grid.dm(), state, &x), "DMDAVecRestoreArrayDOFRead");
+  sys::petscCheck(MPI_Allreduce(sum.data(), out.data(), N[0], MPI_DOUBLE, MPI_SUM, grid.decomposition().comm()),
+                  "MPI_Allreduce");
   for (auto &v : out) v /= double(N[1]) * N[2];
   return out;
 }
@@ -35,11 +37,11 @@ struct View : mesh::GhostedCells {
   Vec sl = nullptr, ml = nullptr;
   const PetscScalar *x = nullptr, *m = nullptr;
   View(const mesh::Grid &grid, const Medium &medium, Vec state) : mesh::GhostedCells(grid), g(grid), bnd(grid) {
-    DMGetLocalVector(g.dm(), &sl);
-    DMGlobalToLocal(g.dm(), state, INSERT_VALUES, sl);
+    sys::petscCheck(DMGetLocalVector(g.dm(), &sl), "DMGetLocalVector");
+    sys::petscCheck(DMGlobalToLocal(g.dm(), state, INSERT_VALUES, sl), "DMGlobalToLocal");
     ml = medium.ghosted();
-    VecGetArrayRead(sl, &x);
-    VecGetArrayRead(ml, &m);
+    sys::petscCheck(VecGetArrayRead(sl, &x), "VecGetArrayRead");
+    sys::petscCheck(VecGetArrayRead(ml, &m), "VecGetArrayRead");
   }
   ~View() {
     VecRestoreArrayRead(sl, &x);
@@ -112,7 +114,7 @@ double maxDivergence(const StaggeredAssembler &asmb, const mesh::Grid &grid, con
         worst = std::max(worst, std::fabs(div));
       }
   double out;
-  MPI_Allreduce(&worst, &out, 1, MPI_DOUBLE, MPI_MAX, grid.decomposition().comm());
+  sys::petscCheck(MPI_Allreduce(&worst, &out, 1, MPI_DOUBLE, MPI_MAX, grid.decomposition().comm()), "MPI_Allreduce");
   return out;
 }
 
@@ -129,19 +131,20 @@ std::vector<double> planeFlux(const StaggeredAssembler &asmb, const mesh::Grid &
         if (i == 0) sum[0] += area * v.faceFlux(asmb, 0, -1, j, k);
         sum[i + 1] += area * v.faceFlux(asmb, 0, i, j, k);
       }
-  MPI_Allreduce(sum.data(), out.data(), N[0] + 1, MPI_DOUBLE, MPI_SUM, grid.decomposition().comm());
+  sys::petscCheck(MPI_Allreduce(sum.data(), out.data(), N[0] + 1, MPI_DOUBLE, MPI_SUM, grid.decomposition().comm()),
+                  "MPI_Allreduce");
   return out;
 }
 
 CellFields::CellFields(const mesh::Grid &grid) {
   dm3 = grid.createCompatible(3);
   dm1 = grid.createCompatible(1);
-  DMCreateGlobalVector(dm3, &velocity);
-  DMCreateGlobalVector(dm1, &pressure);
-  DMCreateGlobalVector(dm1, &porosity);
-  PetscObjectSetName((PetscObject)velocity, "velocity");
-  PetscObjectSetName((PetscObject)pressure, "pressure");
-  PetscObjectSetName((PetscObject)porosity, "porosity");
+  sys::petscCheck(DMCreateGlobalVector(dm3, &velocity), "DMCreateGlobalVector");
+  sys::petscCheck(DMCreateGlobalVector(dm1, &pressure), "DMCreateGlobalVector");
+  sys::petscCheck(DMCreateGlobalVector(dm1, &porosity), "DMCreateGlobalVector");
+  sys::petscCheck(PetscObjectSetName((PetscObject)velocity, "velocity"), "PetscObjectSetName");
+  sys::petscCheck(PetscObjectSetName((PetscObject)pressure, "pressure"), "PetscObjectSetName");
+  sys::petscCheck(PetscObjectSetName((PetscObject)porosity, "porosity"), "PetscObjectSetName");
 }
 
 CellFields::~CellFields() {
@@ -155,9 +158,9 @@ CellFields::~CellFields() {
 void CellFields::fill(const StaggeredAssembler &asmb, const mesh::Grid &grid, const Medium &medium, Vec state) {
   View v(grid, medium, state);
   PetscScalar ****u, ***p, ***n;
-  DMDAVecGetArrayDOF(dm3, velocity, &u);
-  DMDAVecGetArray(dm1, pressure, &p);
-  DMDAVecGetArray(dm1, porosity, &n);
+  sys::petscCheck(DMDAVecGetArrayDOF(dm3, velocity, &u), "DMDAVecGetArrayDOF");
+  sys::petscCheck(DMDAVecGetArray(dm1, pressure, &p), "DMDAVecGetArray");
+  sys::petscCheck(DMDAVecGetArray(dm1, porosity, &n), "DMDAVecGetArray");
   auto s = grid.ownedStart(), c = grid.ownedCount();
   for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
     for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
@@ -170,33 +173,34 @@ void CellFields::fill(const StaggeredAssembler &asmb, const mesh::Grid &grid, co
         p[k][j][i] = v.u(3, i, j, k);
         n[k][j][i] = nc;
       }
-  DMDAVecRestoreArrayDOF(dm3, velocity, &u);
-  DMDAVecRestoreArray(dm1, pressure, &p);
-  DMDAVecRestoreArray(dm1, porosity, &n);
+  sys::petscCheck(DMDAVecRestoreArrayDOF(dm3, velocity, &u), "DMDAVecRestoreArrayDOF");
+  sys::petscCheck(DMDAVecRestoreArray(dm1, pressure, &p), "DMDAVecRestoreArray");
+  sys::petscCheck(DMDAVecRestoreArray(dm1, porosity, &n), "DMDAVecRestoreArray");
 }
 
 std::vector<double> gatherNatural(DM dm, Vec v, int comp) {
   Vec nat, seq;
-  DMDACreateNaturalVector(dm, &nat);
-  DMDAGlobalToNaturalBegin(dm, v, INSERT_VALUES, nat);
-  DMDAGlobalToNaturalEnd(dm, v, INSERT_VALUES, nat);
+  sys::petscCheck(DMDACreateNaturalVector(dm, &nat), "DMDACreateNaturalVector");
+  sys::petscCheck(DMDAGlobalToNaturalBegin(dm, v, INSERT_VALUES, nat), "DMDAGlobalToNaturalBegin");
+  sys::petscCheck(DMDAGlobalToNaturalEnd(dm, v, INSERT_VALUES, nat), "DMDAGlobalToNaturalEnd");
   VecScatter sc;
-  VecScatterCreateToZero(nat, &sc, &seq);
-  VecScatterBegin(sc, nat, seq, INSERT_VALUES, SCATTER_FORWARD);
-  VecScatterEnd(sc, nat, seq, INSERT_VALUES, SCATTER_FORWARD);
+  sys::petscCheck(VecScatterCreateToZero(nat, &sc, &seq), "VecScatterCreateToZero");
+  sys::petscCheck(VecScatterBegin(sc, nat, seq, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
+  sys::petscCheck(VecScatterEnd(sc, nat, seq, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
   PetscInt dof;
-  DMDAGetInfo(dm, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &dof, nullptr, nullptr, nullptr,
-              nullptr, nullptr);
+  sys::petscCheck(DMDAGetInfo(dm, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, &dof, nullptr, nullptr,
+                              nullptr, nullptr, nullptr),
+                  "DMDAGetInfo");
   std::vector<double> out;
   PetscInt n;
-  VecGetSize(seq, &n);
+  sys::petscCheck(VecGetSize(seq, &n), "VecGetSize");
   const PetscScalar *a;
-  VecGetArrayRead(seq, &a);
+  sys::petscCheck(VecGetArrayRead(seq, &a), "VecGetArrayRead");
   for (PetscInt i = comp; i < n; i += dof) out.push_back(a[i]);
-  VecRestoreArrayRead(seq, &a);
-  VecScatterDestroy(&sc);
-  VecDestroy(&seq);
-  VecDestroy(&nat);
+  sys::petscCheck(VecRestoreArrayRead(seq, &a), "VecRestoreArrayRead");
+  sys::petscCheck(VecScatterDestroy(&sc), "VecScatterDestroy");
+  sys::petscCheck(VecDestroy(&seq), "VecDestroy");
+  sys::petscCheck(VecDestroy(&nat), "VecDestroy");
   return out;
 }
 

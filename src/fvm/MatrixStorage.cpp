@@ -1,4 +1,5 @@
 #include "fvm/MatrixStorage.h"
+#include "sys/PetscError.h"
 
 namespace fvm {
 
@@ -37,11 +38,14 @@ void MatrixStorage::append(PetscInt off, const std::vector<PetscInt> &cols, cons
 Mat MatrixStorage::create(MPI_Comm comm) {
   Mat A = nullptr;
   if (!split_)
-    MatCreateSeqAIJWithArrays(comm, nloc_, nloc_, rowStart_.data(), j_[0].data(), a_[0].data(), &A);
+    sys::petscCheck(MatCreateSeqAIJWithArrays(comm, nloc_, nloc_, rowStart_.data(), j_[0].data(), a_[0].data(), &A),
+                    "MatCreateSeqAIJWithArrays");
   else
-    MatCreateMPIAIJWithSplitArrays(comm, nloc_, nloc_, PETSC_DETERMINE, PETSC_DETERMINE, i_[0].data(), j_[0].data(),
-                                   a_[0].data(), i_[1].data(), j_[1].data(), a_[1].data(), &A);
-  MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);
+    sys::petscCheck(MatCreateMPIAIJWithSplitArrays(comm, nloc_, nloc_, PETSC_DETERMINE, PETSC_DETERMINE, i_[0].data(),
+                                                   j_[0].data(), a_[0].data(), i_[1].data(), j_[1].data(), a_[1].data(),
+                                                   &A),
+                    "MatCreateMPIAIJWithSplitArrays");
+  sys::petscCheck(MatSetOption(A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
   return A;
 }
 

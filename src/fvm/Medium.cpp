@@ -1,11 +1,12 @@
 #include "fvm/Medium.h"
 #include "sys/PetscShims.h"
+#include "sys/PetscError.h"
 
 namespace fvm {
 
 Medium::Medium(const mesh::Grid &grid) : grid_(grid) {
   dm_ = grid.createCompatible(kMediumDof);
-  DMCreateGlobalVector(dm_, &global_);
+  sys::petscCheck(DMCreateGlobalVector(dm_, &global_), "DMCreateGlobalVector");
   setClearFluid();
 }
 
@@ -28,17 +29,18 @@ Vec Medium::ghosted() const {
   // A Vec's state is per process (a write on one rank bumps only its own), and the
   // refresh is collective: every rank refreshes if any one's part changed.
   int mine = !ghosted_ || st != ghostedFrom_ ? 1 : 0, any = mine;
-  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, PetscObjectComm((PetscObject)global_));
+  sys::petscCheck(MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, PetscObjectComm((PetscObject)global_)),
+                  "MPI_Allreduce");
   if (!any) return ghosted_;
-  if (!ghosted_) DMCreateLocalVector(dm_, &ghosted_);
-  DMGlobalToLocal(dm_, global_, INSERT_VALUES, ghosted_);
+  if (!ghosted_) sys::petscCheck(DMCreateLocalVector(dm_, &ghosted_), "DMCreateLocalVector");
+  sys::petscCheck(DMGlobalToLocal(dm_, global_, INSERT_VALUES, ghosted_), "DMGlobalToLocal");
   ghostedFrom_ = st;
   return ghosted_;
 }
 
 void Medium::porosityRange(double &nmin, double &nmax) const {
-  VecStrideMin(global_, kN, nullptr, &nmin);
-  VecStrideMax(global_, kN, nullptr, &nmax);
+  sys::petscCheck(VecStrideMin(global_, kN, nullptr, &nmin), "VecStrideMin");
+  sys::petscCheck(VecStrideMax(global_, kN, nullptr, &nmax), "VecStrideMax");
 }
 
 } // namespace fvm

@@ -8,6 +8,7 @@
 //   nOld    porosity at the previous time level (transient d(n U)/dt)
 // The coupling fills these; a scene without particles may prescribe them.
 #include "mesh/Grid.h"
+#include "sys/PetscError.h"
 
 namespace fvm {
 
@@ -43,14 +44,14 @@ private:
 
 template <class Fn> void Medium::forEachCell(Fn fn) {
   PetscScalar ****a;
-  DMDAVecGetArrayDOF(dm_, global_, &a);
+  sys::petscCheck(DMDAVecGetArrayDOF(dm_, global_, &a), "DMDAVecGetArrayDOF");
   auto s = grid_.ownedStart();
   auto c = grid_.ownedCount();
   for (PetscInt k = s[2]; k < s[2] + c[2]; ++k)
     for (PetscInt j = s[1]; j < s[1] + c[1]; ++j)
       for (PetscInt i = s[0]; i < s[0] + c[0]; ++i)
         fn(grid_.centre(0, i), grid_.centre(1, j), grid_.centre(2, k), a[k][j][i]);
-  DMDAVecRestoreArrayDOF(dm_, global_, &a);
+  sys::petscCheck(DMDAVecRestoreArrayDOF(dm_, global_, &a), "DMDAVecRestoreArrayDOF");
 }
 
 } // namespace fvm

@@ -2,6 +2,7 @@
 #include "mesh/GhostedCells.h"
 #include "fvm/Medium.h"
 #include "fvm/Slots.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -84,7 +85,7 @@ struct Stencil : mesh::GhostedCells {
       h[d] = g.h(d);
       kind[d] = d == 0 ? mesh::SideKind::Wall : g.side(d);
     }
-    DMDAGetCorners(g.dm(), &os[0], &os[1], &os[2], &om[0], &om[1], &om[2]);
+    sys::petscCheck(DMDAGetCorners(g.dm(), &os[0], &os[1], &os[2], &om[0], &om[1], &om[2]), "DMDAGetCorners");
   }
   // Which of the cell's rows (bit c: momentum c, bit 3: continuity) the kernel gives:
   // the layer around the cell must be owned, so that local order is global order
@@ -455,9 +456,9 @@ StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProper
   PetscInt rstart, rend;
   {
     Vec v;
-    DMGetGlobalVector(grid_.dm(), &v);
-    VecGetOwnershipRange(v, &rstart, &rend);
-    DMRestoreGlobalVector(grid_.dm(), &v);
+    sys::petscCheck(DMGetGlobalVector(grid_.dm(), &v), "DMGetGlobalVector");
+    sys::petscCheck(VecGetOwnershipRange(v, &rstart, &rend), "VecGetOwnershipRange");
+    sys::petscCheck(DMRestoreGlobalVector(grid_.dm(), &v), "DMRestoreGlobalVector");
   }
   rowStart_ = rstart;
   std::vector<PetscInt> urows, prows;
@@ -465,8 +466,10 @@ StaggeredAssembler::StaggeredAssembler(const mesh::Grid &grid, const FluidProper
   prows.reserve(cellOf(rend - rstart));
   for (PetscInt g = rstart; g < rend; ++g) (isPressure(g - rstart) ? prows : urows).push_back(g);
   MPI_Comm comm = grid_.decomposition().comm();
-  ISCreateGeneral(comm, (PetscInt)urows.size(), urows.data(), PETSC_COPY_VALUES, &isU_);
-  ISCreateGeneral(comm, (PetscInt)prows.size(), prows.data(), PETSC_COPY_VALUES, &isP_);
+  sys::petscCheck(ISCreateGeneral(comm, (PetscInt)urows.size(), urows.data(), PETSC_COPY_VALUES, &isU_),
+                  "ISCreateGeneral");
+  sys::petscCheck(ISCreateGeneral(comm, (PetscInt)prows.size(), prows.data(), PETSC_COPY_VALUES, &isP_),
+                  "ISCreateGeneral");
 }
 
 StaggeredAssembler::~StaggeredAssembler() {
@@ -524,33 +527,33 @@ void StaggeredAssembler::assemble(Mat &A, Vec b, const AssemblyState &s, bool re
       if (!refresh && count[1] == 0) return; // only the right-hand side varies (the old time level)
       vals.resize(np);
       sumRow(r, slot, count, refresh, fixed, np, vals.data());
-      MatSetValuesRow(A, self.rowStart_ + off, vals.data());
+      sys::petscCheck(MatSetValuesRow(A, self.rowStart_ + off, vals.data()), "MatSetValuesRow");
     }
     void row(PetscInt off, const DenseRow &r) {
       if (!refresh && !r.variable) return; // A and b still hold it
       if (self.store_.rowLength(off) != r.n) throw std::logic_error("StaggeredAssembler: an interior row emitted other terms than its pattern");
       b[off] = r.rhsFixed + r.rhsVariable; // its Fixed part is always emitted (kernelCellRows)
       if (!refresh && !r.variableMatrix) return;
-      MatSetValuesRow(A, self.rowStart_ + off, r.vals);
+      sys::petscCheck(MatSetValuesRow(A, self.rowStart_ + off, r.vals), "MatSetValuesRow");
     }
   } w{A, nullptr, *this, refreshFixed, {}};
-  VecGetArray(b, &w.b);
+  sys::petscCheck(VecGetArray(b, &w.b), "VecGetArray");
   emit(w, s, refreshFixed ? kEmitAll : kEmitVariable);
-  VecRestoreArray(b, &w.b);
-  MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY);
-  MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY);
+  sys::petscCheck(VecRestoreArray(b, &w.b), "VecRestoreArray");
+  sys::petscCheck(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+  sys::petscCheck(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
 }
 
 void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s) {
   ISLocalToGlobalMapping l2g;
-  DMGetLocalToGlobalMapping(grid_.dm(), &l2g);
+  sys::petscCheck(DMGetLocalToGlobalMapping(grid_.dm(), &l2g), "DMGetLocalToGlobalMapping");
   PetscInt nloc;
-  VecGetLocalSize(b, &nloc);
+  sys::petscCheck(VecGetLocalSize(b, &nloc), "VecGetLocalSize");
   const PetscInt *globalOf; // local (ghosted) index -> global index
-  ISLocalToGlobalMappingGetIndices(l2g, &globalOf);
+  sys::petscCheck(ISLocalToGlobalMappingGetIndices(l2g, &globalOf), "ISLocalToGlobalMappingGetIndices");
   MPI_Comm comm = grid_.decomposition().comm();
   PetscMPIInt size;
-  MPI_Comm_size(comm, &size);
+  sys::petscCheck(MPI_Comm_size(comm, &size), "MPI_Comm_size");
   const bool split = size > 1;
   genFixedStart_.assign(1, 0);
   genFixedRhs_.clear();
@@ -614,18 +617,18 @@ void StaggeredAssembler::createAndAssemble(Mat &A, Vec b, const AssemblyState &s
       self.store_.append(off, g, all);
     }
   } rec{globalOf, nullptr, *this, {}, {}, {}};
-  VecGetArray(b, &rec.b);
+  sys::petscCheck(VecGetArray(b, &rec.b), "VecGetArray");
   emit(rec, s, kEmitAll);
-  VecRestoreArray(b, &rec.b);
-  ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf);
+  sys::petscCheck(VecRestoreArray(b, &rec.b), "VecRestoreArray");
+  sys::petscCheck(ISLocalToGlobalMappingRestoreIndices(l2g, &globalOf), "ISLocalToGlobalMappingRestoreIndices");
   A = store_.create(comm);
 }
 
 template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblyState &s, EmitParts parts) const {
   Stencil S(grid_, *this);
-  VecGetArrayRead(s.mediumLocal, &S.med);
-  if (s.iterateLocal) VecGetArrayRead(s.iterateLocal, &S.it);
-  if (s.oldLocal) VecGetArrayRead(s.oldLocal, &S.old);
+  sys::petscCheck(VecGetArrayRead(s.mediumLocal, &S.med), "VecGetArrayRead");
+  if (s.iterateLocal) sys::petscCheck(VecGetArrayRead(s.iterateLocal, &S.it), "VecGetArrayRead");
+  if (s.oldLocal) sys::petscCheck(VecGetArrayRead(s.oldLocal, &S.old), "VecGetArrayRead");
   const double mu = fluid_.viscosity, rho = fluid_.density;
   const bool fixedPart = parts != kEmitVariable;
   const bool conv = fluid_.convection && rho > 0;
@@ -810,9 +813,9 @@ template <class Sink> void StaggeredAssembler::emit(Sink &sink, const AssemblySt
         }
         sink.row(slotIndex(ownedCell, kSlotP), r);
       }
-  VecRestoreArrayRead(s.mediumLocal, &S.med);
-  if (s.iterateLocal) VecRestoreArrayRead(s.iterateLocal, &S.it);
-  if (s.oldLocal) VecRestoreArrayRead(s.oldLocal, &S.old);
+  sys::petscCheck(VecRestoreArrayRead(s.mediumLocal, &S.med), "VecRestoreArrayRead");
+  if (s.iterateLocal) sys::petscCheck(VecRestoreArrayRead(s.iterateLocal, &S.it), "VecRestoreArrayRead");
+  if (s.oldLocal) sys::petscCheck(VecRestoreArrayRead(s.oldLocal, &S.old), "VecRestoreArrayRead");
 }
 
 } // namespace fvm
