@@ -1,6 +1,7 @@
 #include "app/AccuracyPreset.h"
 #include "app/BundleOptions.h"
 #include "app/Scene.h"
+#include "sys/PetscError.h"
 #include <petscsys.h>
 #include <algorithm>
 #include <array>
@@ -73,7 +74,8 @@ std::string sceneDefault(const std::string &scene, const char *name) {
 double realValue(const std::string &scene, const char *name) {
   PetscReal v = 0;
   PetscBool set = PETSC_FALSE;
-  PetscOptionsGetReal(nullptr, nullptr, name, &v, &set);
+  // A malformed value is left to the scene's OptionReader, which reports it as an InputError.
+  (void)PetscOptionsGetReal(nullptr, nullptr, name, &v, &set);
   if (set) return v;
   return std::stod(sceneDefault(scene, name));
 }
@@ -81,7 +83,7 @@ double realValue(const std::string &scene, const char *name) {
 std::string textValue(const std::string &scene, const char *name) {
   char buf[256] = "";
   PetscBool set = PETSC_FALSE;
-  PetscOptionsGetString(nullptr, nullptr, name, buf, sizeof buf, &set);
+  (void)PetscOptionsGetString(nullptr, nullptr, name, buf, sizeof buf, &set); // as in realValue
   return set ? std::string(buf) : sceneDefault(scene, name);
 }
 
@@ -89,7 +91,7 @@ std::array<double, 3> domainValue(const std::string &scene) {
   PetscReal v[3];
   PetscInt n = 3;
   PetscBool set = PETSC_FALSE;
-  PetscOptionsGetRealArray(nullptr, nullptr, "-domain_size", v, &n, &set);
+  (void)PetscOptionsGetRealArray(nullptr, nullptr, "-domain_size", v, &n, &set); // as in realValue
   if (set && n == 3) return {v[0], v[1], v[2]};
   std::array<double, 3> d{};
   std::string t = sceneDefault(scene, "-domain_size");
@@ -157,7 +159,7 @@ PresetOutcome applyAccuracyPreset(const std::string &scene, const std::string &p
   out.preset = preset;
   for (auto &[name, value] : accuracyPresetValues(scene, preset)) {
     PetscBool has = PETSC_FALSE;
-    PetscOptionsHasName(nullptr, nullptr, name.c_str(), &has);
+    sys::petscCheck(PetscOptionsHasName(nullptr, nullptr, name.c_str(), &has), "PetscOptionsHasName");
     if (has) {
       out.kept.push_back(name);
       continue;

@@ -1,5 +1,6 @@
 #include "app/BundleOptions.h"
 #include "app/Effects.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 
@@ -96,8 +97,8 @@ mesh::GridSpec BundleSetup::balancedGrid(MPI_Comm comm, const mesh::GridSpec &sp
     if (!spec.ownership[d].empty()) throw InputError("-balance particles sets the ownership ranges itself");
   const dem::BundleLayout lay = layout(f, spec, zBase);
   int rank = 0, size = 1;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
+  sys::petscCheck(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
+  sys::petscCheck(MPI_Comm_size(comm, &size), "MPI_Comm_size");
   // Every rank knows the layout; each contributes every size-th fibre (counts are summed).
   const std::vector<double> x = sphereCentres(f, lay, zBase, rank, size);
   try {

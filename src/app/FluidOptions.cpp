@@ -1,5 +1,6 @@
 #include "app/FluidOptions.h"
 #include "app/Output.h"
+#include "sys/PetscError.h"
 #include <cstdio>
 #include <cstdlib>
 
@@ -41,7 +42,7 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
   // Explicit DMDA ownership ranges (PETSc has no command-line option for them).
   const char *oname[3] = {"-da_ownership_x", "-da_ownership_y", "-da_ownership_z"};
   int worldSize = 1;
-  MPI_Comm_size(PETSC_COMM_WORLD, &worldSize);
+  sys::petscCheck(MPI_Comm_size(PETSC_COMM_WORLD, &worldSize), "MPI_Comm_size");
   long rankProduct = 1;
   bool anyOwnership = false;
   for (int d = 0; d < 3; ++d) {
@@ -132,14 +133,16 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
   // PETSc's diagonal scaling D A D, D = 1/sqrt|diag A|, leaves D = 0 where the diagonal
   // is 0, as on every continuity row of the saddle point: the scaled system is singular.
   PetscBool dscale = PETSC_FALSE;
-  PetscOptionsGetBool(nullptr, nullptr, "-flow_ksp_diagonal_scale", &dscale, nullptr);
+  sys::petscCheck(PetscOptionsGetBool(nullptr, nullptr, "-flow_ksp_diagonal_scale", &dscale, nullptr),
+                  "PetscOptionsGetBool");
   if (dscale)
     throw InputError("-flow_ksp_diagonal_scale: the continuity rows of the saddle point have a zero diagonal, so "
                      "the scaled system would be singular (the block preconditioner scales each block already)");
   // A geometric pressure multigrid must be able to halve every direction per level.
   char pc[64] = "";
   PetscBool set = PETSC_FALSE;
-  PetscOptionsGetString(nullptr, nullptr, "-pressure_pc_type", pc, sizeof pc, &set);
+  sys::petscCheck(PetscOptionsGetString(nullptr, nullptr, "-pressure_pc_type", pc, sizeof pc, &set),
+                  "PetscOptionsGetString");
   if (set && std::string(pc) == "pfmg") {
     if (!solver.brinkmanSchur)
       throw InputError("-pressure_pc_type pfmg needs -flow_schur brinkman (its structured matrix is the Brinkman operator)");
@@ -149,7 +152,8 @@ void FluidSetup::read(OptionReader &opt, const mesh::GridSpec &def) {
   }
   if (set && std::string(pc) == "mg") {
     PetscInt levels = 1;
-    PetscOptionsGetInt(nullptr, nullptr, "-pressure_pc_mg_levels", &levels, nullptr);
+    sys::petscCheck(PetscOptionsGetInt(nullptr, nullptr, "-pressure_pc_mg_levels", &levels, nullptr),
+                    "PetscOptionsGetInt");
     const int f = 1 << (levels - 1);
     for (int d = 0; d < 3; ++d)
       if (grid.cells[d] % f != 0 || grid.cells[d] / f < 2)

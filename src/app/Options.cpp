@@ -1,4 +1,5 @@
 #include "app/Options.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -21,7 +22,7 @@ void OptionReader::record(const char *name, const char *unit, const std::string 
 
 bool OptionReader::given(const char *name) const {
   PetscBool has = PETSC_FALSE;
-  PetscOptionsHasName(nullptr, nullptr, name, &has);
+  sys::petscCheck(PetscOptionsHasName(nullptr, nullptr, name, &has), "PetscOptionsHasName");
   return has;
 }
 
@@ -30,19 +31,19 @@ namespace {
 // default silently).
 void requireValue(const char *name) {
   PetscBool has = PETSC_FALSE;
-  PetscOptionsHasName(nullptr, nullptr, name, &has);
+  sys::petscCheck(PetscOptionsHasName(nullptr, nullptr, name, &has), "PetscOptionsHasName");
   if (!has) return;
   char buf[8] = "";
   PetscBool set = PETSC_FALSE;
-  PetscOptionsGetString(nullptr, nullptr, name, buf, sizeof buf, &set);
+  sys::petscCheck(PetscOptionsGetString(nullptr, nullptr, name, buf, sizeof buf, &set), "PetscOptionsGetString");
   if (!set || !buf[0]) throw InputError(std::string(name) + " needs a value (see -help)");
 }
 // A malformed value makes PETSc's option getters print a traceback before they return
 // the error; the caller turns it into one InputError line, so keep PETSc quiet.
 template <class Get> PetscErrorCode quietly(Get get) {
-  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  sys::petscCheck(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr), "PetscPushErrorHandler");
   const PetscErrorCode ierr = get();
-  PetscPopErrorHandler();
+  sys::petscCheck(PetscPopErrorHandler(), "PetscPopErrorHandler");
   return ierr;
 }
 } // namespace
@@ -98,7 +99,7 @@ std::string OptionReader::text(const char *name, const std::string &def, const c
   requireValue(name);
   char buf[PETSC_MAX_PATH_LEN] = "";
   PetscBool set = PETSC_FALSE;
-  PetscOptionsGetString(nullptr, nullptr, name, buf, sizeof buf, &set);
+  sys::petscCheck(PetscOptionsGetString(nullptr, nullptr, name, buf, sizeof buf, &set), "PetscOptionsGetString");
   std::string v = set ? buf : def;
   if (!choices.empty() && std::find(choices.begin(), choices.end(), v) == choices.end())
     throw InputError(std::string(name) + " = '" + v + "' is not one of: " + list);
@@ -129,7 +130,7 @@ std::vector<std::string> OptionReader::list(const char *name, const char *help) 
   requireValue(name);
   char buf[4096] = "";
   PetscBool set = PETSC_FALSE;
-  PetscOptionsGetString(nullptr, nullptr, name, buf, sizeof buf, &set);
+  sys::petscCheck(PetscOptionsGetString(nullptr, nullptr, name, buf, sizeof buf, &set), "PetscOptionsGetString");
   if (!set) return out;
   std::stringstream ss(buf);
   std::string item;
@@ -157,7 +158,7 @@ void OptionReader::printHelp(FILE *out) const {
 void rejectUnusedOptions() {
   PetscInt n;
   char **names, **values;
-  PetscOptionsLeftGet(nullptr, &n, &names, &values);
+  sys::petscCheck(PetscOptionsLeftGet(nullptr, &n, &names, &values), "PetscOptionsLeftGet");
   // Options PETSc reads only at finalize, or that steer PETSc itself.
   static const char *petscOwned[] = {"log_view", "options_left", "memory_view", "malloc_debug", "malloc_dump",
                                      "options_file", "help", "log_view_memory", "info", "fp_trap", "on_error_abort",
@@ -178,7 +179,7 @@ void rejectUnusedOptions() {
         if (std::string(names[i]) == std::string(p) + v) owned = true;
     if (!owned) bad += (bad.empty() ? "-" : ", -") + std::string(names[i]);
   }
-  PetscOptionsLeftRestore(nullptr, &n, &names, &values);
+  sys::petscCheck(PetscOptionsLeftRestore(nullptr, &n, &names, &values), "PetscOptionsLeftRestore");
   if (!bad.empty())
     throw InputError("unknown or unused option " + bad + " (misspelled, or not read by this scene; see -help)");
 }

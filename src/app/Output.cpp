@@ -2,6 +2,7 @@
 #include "app/Options.h"
 #include "io/RankZeroH5.h"
 #include "io/TextFile.h"
+#include "sys/PetscError.h"
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -35,7 +36,7 @@ std::string num(double v) {
 }
 int rankOf(MPI_Comm c) {
   int r;
-  MPI_Comm_rank(c, &r);
+  sys::petscCheck(MPI_Comm_rank(c, &r), "MPI_Comm_rank");
   return r;
 }
 std::string systemError() { return std::strerror(errno ? errno : EIO); }
@@ -85,7 +86,7 @@ OutputDir::OutputDir(MPI_Comm comm, const std::string &dir) : comm_(comm), dir_(
     ok = stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
     std::remove(file("summary.json").c_str()); // a failed run must not leave an old success behind
   }
-  MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
+  sys::petscCheck(MPI_Bcast(&ok, 1, MPI_INT, 0, comm), "MPI_Bcast");
   if (!ok) throw InputError("-output_dir: cannot create directory '" + dir + "'");
 }
 
@@ -116,7 +117,7 @@ History::History(MPI_Comm comm, const std::string &path, const std::vector<std::
     for (const auto &r : rows) ok = ok && std::fputs(r.c_str(), f_) >= 0;
     if (!(ok && std::fflush(f_) == 0)) why = systemError();
   }
-  MPI_Bcast(&kept, 1, MPI_INT, 0, comm);
+  sys::petscCheck(MPI_Bcast(&kept, 1, MPI_INT, 0, comm), "MPI_Bcast");
   io::shareFailure(comm, why, path);
   continued_ = kept != 0;
 }

@@ -1,5 +1,6 @@
 #include "app/ParticleOutput.h"
 #include "dem/Bond.h"
+#include "sys/PetscError.h"
 #include <cmath>
 #include <unordered_map>
 #include <unordered_set>
@@ -41,7 +42,7 @@ DemColumns::DemColumns(const dem::DemSystem &dem, const mesh::Grid &grid,
   // The force parts are columns only where every rank recorded them in its last step
   // (a restart's first state has none): every rank writes the same datasets.
   int mine = dem.forcePartsRecorded() ? 1 : 0, all = 0;
-  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, dem.decomposition().comm());
+  sys::petscCheck(MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, dem.decomposition().comm()), "MPI_Allreduce");
   recorded_ = all != 0;
 }
 
@@ -64,13 +65,14 @@ namespace {
 // Every rank's items, concatenated in rank order, on every rank.
 template <class T> std::vector<T> allGather(MPI_Comm comm, const std::vector<T> &mine) {
   int size;
-  MPI_Comm_size(comm, &size);
+  sys::petscCheck(MPI_Comm_size(comm, &size), "MPI_Comm_size");
   int n = (int)(mine.size() * sizeof(T));
   std::vector<int> counts(size), offsets(size, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  sys::petscCheck(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm), "MPI_Allgather");
   for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
   std::vector<T> all((size_t)(offsets[size - 1] + counts[size - 1]) / sizeof(T));
-  MPI_Allgatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE, comm);
+  sys::petscCheck(MPI_Allgatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), offsets.data(), MPI_BYTE, comm),
+                  "MPI_Allgatherv");
   return all;
 }
 
@@ -116,7 +118,7 @@ BondLines bondLines(const dem::DemSystem &dem, const mesh::Grid &grid) {
   std::unordered_map<int64_t, dem::V3> at;
   for (const EndPoint &e : allGather(comm, owned)) at[e.gid] = e.x;
   int rank;
-  MPI_Comm_rank(comm, &rank);
+  sys::petscCheck(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
   for (size_t k = 0; rank == 0 && k + 1 < pairs.size(); k += 2)
     if (at.count(pairs[k]) && at.count(pairs[k + 1])) add(at[pairs[k]], at[pairs[k + 1]], true, 0, 0);
   return b;
@@ -126,11 +128,11 @@ std::string writeBondLines(io::RankZeroH5 &f, const std::string &h5, const std::
                            double time) {
   MPI_Comm comm = f.comm();
   long long offset = 0, total = 0;
-  MPI_Exscan(&b.lines, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm);
+  sys::petscCheck(MPI_Exscan(&b.lines, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm), "MPI_Exscan");
   int rank;
-  MPI_Comm_rank(comm, &rank);
+  sys::petscCheck(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
   if (rank == 0) offset = 0;
-  MPI_Allreduce(&b.lines, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
+  sys::petscCheck(MPI_Allreduce(&b.lines, &total, 1, MPI_LONG_LONG, MPI_SUM, comm), "MPI_Allreduce");
   // Bond k of the file joins its own two points, 2k and 2k + 1.
   std::vector<long long> conn(2 * (size_t)b.lines);
   for (long long k = 0; k < 2 * b.lines; ++k) conn[k] = 2 * offset + k;

@@ -1,4 +1,5 @@
 #include "app/Scene.h"
+#include "sys/PetscError.h"
 #include <cstdarg>
 #include <cstdio>
 
@@ -30,7 +31,7 @@ std::unique_ptr<Scene> makeScene(const std::string &name) {
 
 void RunContext::say(const char *fmt, ...) const {
   int r;
-  MPI_Comm_rank(comm, &r);
+  sys::petscCheck(MPI_Comm_rank(comm, &r), "MPI_Comm_rank");
   if (r) return;
   va_list ap;
   va_start(ap, fmt);

@@ -1,4 +1,5 @@
 #include "app/SeriesOutput.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <sstream>
 #include <unistd.h>
@@ -24,12 +25,12 @@ void SeriesOutput::open(MPI_Comm comm, const OutputDir &out, double every, doubl
   comm_ = comm;
   every_ = every;
   int rank = 0;
-  MPI_Comm_rank(comm, &rank);
+  sys::petscCheck(MPI_Comm_rank(comm, &rank), "MPI_Comm_rank");
   auto openOne = [&](bool on, const char *stem) -> std::unique_ptr<io::Series> {
     on = on && every > 0;
     int exists = 0;
     if (rank == 0) exists = access(out.file(std::string(stem) + ".h5").c_str(), F_OK) == 0;
-    MPI_Bcast(&exists, 1, MPI_INT, 0, comm);
+    sys::petscCheck(MPI_Bcast(&exists, 1, MPI_INT, 0, comm), "MPI_Bcast");
     if (!on && !(keepUntil >= 0 && exists)) return nullptr;
     auto series = std::make_unique<io::Series>(comm, out.path(), stem, keepUntil);
     return on ? std::move(series) : nullptr;
@@ -46,7 +47,7 @@ void SeriesOutput::write(double t, const Sources &src, bool onlyMissing) {
   if (due(p_)) {
     auto [n, columns] = src.particles();
     long long total = 0;
-    MPI_Allreduce(&n, &total, 1, MPI_LONG_LONG, MPI_SUM, comm_);
+    sys::petscCheck(MPI_Allreduce(&n, &total, 1, MPI_LONG_LONG, MPI_SUM, comm_), "MPI_Allreduce");
     p_->add(t, [&](io::RankZeroH5 &f, const std::string &h5, const std::string &g) {
       return io::xdmfPointGrid(h5, g, total, io::writeColumns(f, g, n, columns), t);
     });

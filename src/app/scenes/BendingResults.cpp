@@ -2,6 +2,7 @@
 #include "app/scenes/BendingScene.h"
 #include "fvm/FlowDiagnostics.h"
 #include "io/TextFile.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 
@@ -44,7 +45,7 @@ BendingScene::BeamLoad BendingScene::beamLoad(MPI_Comm comm) const {
     loc[4 * fib + 2] += Fx * a * a * (3 * L - a) / (6 * EI);
     if (k == nsf_ - 1) loc[4 * fib + 3] = P.x[i][0] - layout_.centres[fib][0];
   }
-  MPI_Allreduce(loc.data(), glob.data(), 4 * nf, MPI_DOUBLE, MPI_SUM, comm);
+  sys::petscCheck(MPI_Allreduce(loc.data(), glob.data(), 4 * nf, MPI_DOUBLE, MPI_SUM, comm), "MPI_Allreduce");
   BeamLoad b;
   for (int fi = 0; fi < nf; ++fi) {
     const double q = glob[4 * fi] / L;
@@ -64,7 +65,7 @@ void BendingScene::summarise(RunContext &ctx, Json &s, const BeamLoad &b) {
   {
     const std::vector<double> &tot = coupler_->forces().total;
     for (size_t i = 0; i < tot.size(); ++i) fluidForce[i % 3] += tot[i];
-    MPI_Allreduce(MPI_IN_PLACE, fluidForce, 3, MPI_DOUBLE, MPI_SUM, ctx.comm);
+    sys::petscCheck(MPI_Allreduce(MPI_IN_PLACE, fluidForce, 3, MPI_DOUBLE, MPI_SUM, ctx.comm), "MPI_Allreduce");
   }
   const double L = (nsf_ - clamped_) * layout_.spacing;
   const double EI = bendingStiffness(), I = M_PI * std::pow(fibreSpec_.diameter, 4) / 64, E = EI / I;
@@ -73,7 +74,7 @@ void BendingScene::summarise(RunContext &ctx, Json &s, const BeamLoad &b) {
           tot_.tipMax, b.tipX, b.qMean, b.qDrag, b.theory, b.theory != 0 ? 100 * (b.tipX / b.theory - 1) : 0.0, b.disc);
   writeFluidFields(ctx.comm, ctx.out.path(), *grid_, *solver_, *medium_, cells());
   long long brokenLocal = (long long)dem_->brokenBonds().size(), broken = 0;
-  MPI_Allreduce(&brokenLocal, &broken, 1, MPI_LONG_LONG, MPI_SUM, ctx.comm);
+  sys::petscCheck(MPI_Allreduce(&brokenLocal, &broken, 1, MPI_LONG_LONG, MPI_SUM, ctx.comm), "MPI_Allreduce");
   {
     const mesh::Int3 oc = grid_->ownedCount();
     const mesh::RankLoad load = mesh::rankLoad(ctx.comm, (long)oc[0] * oc[1] * oc[2],

@@ -1,5 +1,6 @@
 // bending: the step loop (the scene is described in BendingScene.h).
 #include "app/scenes/BendingScene.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 
@@ -197,9 +198,9 @@ void BendingScene::tipDisplacement(MPI_Comm comm, double &mx, double &mean) cons
   // NaN-safe maximum: a NaN anywhere is reported as NaN.
   const int bad = std::isnan(l[0]) ? 1 : 0;
   int anyBad = 0;
-  MPI_Allreduce(&bad, &anyBad, 1, MPI_INT, MPI_MAX, comm);
-  MPI_Allreduce(&l[0], &g[0], 1, MPI_DOUBLE, MPI_MAX, comm);
-  MPI_Allreduce(&l[1], &g[1], 1, MPI_DOUBLE, MPI_SUM, comm);
+  sys::petscCheck(MPI_Allreduce(&bad, &anyBad, 1, MPI_INT, MPI_MAX, comm), "MPI_Allreduce");
+  sys::petscCheck(MPI_Allreduce(&l[0], &g[0], 1, MPI_DOUBLE, MPI_MAX, comm), "MPI_Allreduce");
+  sys::petscCheck(MPI_Allreduce(&l[1], &g[1], 1, MPI_DOUBLE, MPI_SUM, comm), "MPI_Allreduce");
   mx = anyBad ? NAN : g[0];
   mean = g[1] / (double)layout_.centres.size();
 }

@@ -1,5 +1,6 @@
 #include "app/scenes/CantileverTest.h"
 #include "mesh/Decomposition.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -68,8 +69,8 @@ CantileverResult runCantilever(MPI_Comm comm, const CantileverParams &p) {
       l[1] += 0.5 * Q.m[i] * norm2(Q.v[i]) + 0.5 * Q.inertia[i] * norm2(Q.w[i]);
       l[2] += dot(Q.fext[i], Q.x[i] - V3{x0, 2 * d, Q.x[i].z});
     }
-    MPI_Allreduce(&l[0], &g[0], 1, MPI_DOUBLE, MPI_MAX, comm);
-    MPI_Allreduce(&l[1], &g[1], 2, MPI_DOUBLE, MPI_SUM, comm);
+    sys::petscCheck(MPI_Allreduce(&l[0], &g[0], 1, MPI_DOUBLE, MPI_MAX, comm), "MPI_Allreduce");
+    sys::petscCheck(MPI_Allreduce(&l[1], &g[1], 2, MPI_DOUBLE, MPI_SUM, comm), "MPI_Allreduce");
     res.steps = st;
     if (g[0] < p.tolerance * fRef && g[2] > 0 && g[1] < p.tolerance * g[2]) {
       res.converged = true;
@@ -79,7 +80,7 @@ CantileverResult runCantilever(MPI_Comm comm, const CantileverParams &p) {
   double tip = 0, gt;
   for (int i = 0; i < P.nlocal; ++i)
     if (P.gid[i] == n - 1) tip = P.x[i].x - x0;
-  MPI_Allreduce(&tip, &gt, 1, MPI_DOUBLE, MPI_SUM, comm);
+  sys::petscCheck(MPI_Allreduce(&tip, &gt, 1, MPI_DOUBLE, MPI_SUM, comm), "MPI_Allreduce");
   res.tipDeflection = gt;
   res.relativeError = res.tipDeflection / res.beamTheoryDeflection - 1;
   return res;

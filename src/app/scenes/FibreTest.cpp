@@ -1,4 +1,5 @@
 #include "app/scenes/FibreTest.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 
 namespace app {
@@ -10,7 +11,7 @@ mesh::Decomposition FibreChain::decomposition(MPI_Comm comm, const mesh::Vec3 &b
 
 FibreChain fibreChain(MPI_Comm comm, const FibreTestParams &p, int held) {
   FibreChain c;
-  MPI_Comm_size(comm, &c.ranks);
+  sys::petscCheck(MPI_Comm_size(comm, &c.ranks), "MPI_Comm_size");
   c.spheres = dem::spheresPerFibre(p.fibre);
   c.held = std::max(1, held);
   c.d = p.fibre.diameter;

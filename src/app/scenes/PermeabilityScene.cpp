@@ -15,6 +15,7 @@
 #include "couple/Coupler.h"
 #include "couple/SphereBox.h"
 #include "dem/FibreBuilder.h"
+#include "sys/PetscError.h"
 #include <cmath>
 
 namespace app {
@@ -164,7 +165,7 @@ public:
       F[1] += f.pressureGradient[3 * i];
       F[2] += f.viscous[3 * i];
     }
-    MPI_Allreduce(MPI_IN_PLACE, F, 3, MPI_DOUBLE, MPI_SUM, ctx.comm);
+    sys::petscCheck(MPI_Allreduce(MPI_IN_PLACE, F, 3, MPI_DOUBLE, MPI_SUM, ctx.comm), "MPI_Allreduce");
     const double area = set_.grid.length[1] * set_.grid.length[2];
     s.set("drag_force_N", F[0])
         .set("pressure_gradient_force_N", F[1])
@@ -187,8 +188,8 @@ public:
     const mesh::RankLoad load =
         mesh::rankLoad(ctx.comm, (long)c[0] * c[1] * c[2], (long)r_.size(), bundle_.partitionCost());
     double t[2] = {coupler_->particleSeconds(), coupler_->particleSeconds()};
-    MPI_Allreduce(MPI_IN_PLACE, &t[0], 1, MPI_DOUBLE, MPI_MAX, ctx.comm);
-    MPI_Allreduce(MPI_IN_PLACE, &t[1], 1, MPI_DOUBLE, MPI_SUM, ctx.comm);
+    sys::petscCheck(MPI_Allreduce(MPI_IN_PLACE, &t[0], 1, MPI_DOUBLE, MPI_MAX, ctx.comm), "MPI_Allreduce");
+    sys::petscCheck(MPI_Allreduce(MPI_IN_PLACE, &t[1], 1, MPI_DOUBLE, MPI_SUM, ctx.comm), "MPI_Allreduce");
     const double tMean = t[1] / ctx.ranks;
     const mesh::Decomposition &dec = grid_->decomposition();
     std::vector<int> own[3] = {cellsPerRank(0), cellsPerRank(1), cellsPerRank(2)};
@@ -248,7 +249,7 @@ private:
       axis_.insert(axis_.end(), {0.0, 0.0, 1.0});
     }
     long mine = (long)r_.size();
-    MPI_Allreduce(&mine, &globalSpheres_, 1, MPI_LONG, MPI_SUM, ctx.comm);
+    sys::petscCheck(MPI_Allreduce(&mine, &globalSpheres_, 1, MPI_LONG, MPI_SUM, ctx.comm), "MPI_Allreduce");
     fillView();
   }
   // The homogeneous bed: in each owned cell of the zone, one element carrying the

@@ -1,6 +1,7 @@
 #include "app/scenes/TensionTest.h"
 #include "dem/TimeStep.h"
 #include "mesh/Decomposition.h"
+#include "sys/PetscError.h"
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -57,7 +58,7 @@ TensionResult runTension(MPI_Comm comm, const TensionParams &p) {
     const Particles &P = sys.particles();
     for (int i = 0; i < P.nlocal; ++i)
       if (P.gid[i] < g) l += P.f[i].z;
-    MPI_Allreduce(&l, &gsum, 1, MPI_DOUBLE, MPI_SUM, comm);
+    sys::petscCheck(MPI_Allreduce(&l, &gsum, 1, MPI_DOUBLE, MPI_SUM, comm), "MPI_Allreduce");
     return gsum;
   };
   {
@@ -84,7 +85,7 @@ TensionResult runTension(MPI_Comm comm, const TensionParams &p) {
     sys.step();
     if (!res.broke) {
       int b = sys.brokenBonds().empty() ? 0 : 1, gb;
-      MPI_Allreduce(&b, &gb, 1, MPI_INT, MPI_MAX, comm);
+      sys::petscCheck(MPI_Allreduce(&b, &gb, 1, MPI_INT, MPI_MAX, comm), "MPI_Allreduce");
       if (gb) {
         res.broke = true;
         res.breakStep = st;

@@ -1,5 +1,6 @@
 #include "app/scenes/ZoneFlow.h"
 #include "app/ChannelFluid.h"
+#include "sys/PetscError.h"
 #include <cmath>
 
 namespace app {
@@ -104,7 +105,7 @@ double ZoneFlow::pressureDrop(MPI_Comm comm, const std::vector<double> &pm) cons
     medium_->forEachCell([&](double x, double, double, PetscScalar *v) {
       solid[(int)std::floor(x / hx)] = std::max(solid[(int)std::floor(x / hx)], 1.0 - v[fvm::kN]);
     });
-    MPI_Allreduce(MPI_IN_PLACE, solid.data(), nx, MPI_DOUBLE, MPI_MAX, comm);
+    sys::petscCheck(MPI_Allreduce(MPI_IN_PLACE, solid.data(), nx, MPI_DOUBLE, MPI_MAX, comm), "MPI_Allreduce");
   }
   auto clear = [&](int i) { return solid[i] < 1e-12; };
   double pa, pb;
