@@ -6,6 +6,7 @@
 #include "app/Scene.h"
 #include "io/RankZeroH5.h"
 #include "sys/LargePages.h"
+#include "sys/PetscError.h"
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -192,6 +193,11 @@ int main(int argc, char **argv) {
     } catch (const io::IoError &e) { // every rank throws it at the same call
       if (!rank) std::fprintf(stderr, "fibreperm: error: %s\n", e.what());
       rc = 4;
+    } catch (const sys::PetscFailure &e) {
+      // Possibly this rank's alone while the others wait in a collective call: end the job.
+      std::fprintf(stderr, "fibreperm: error: %s\n", e.what());
+      std::fflush(stderr);
+      MPI_Abort(MPI_COMM_WORLD, 3);
     } catch (const std::exception &e) {
       if (!rank) std::fprintf(stderr, "fibreperm: error: %s\n", e.what());
       rc = 1;
