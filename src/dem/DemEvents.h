@@ -1,6 +1,6 @@
 #pragma once
 // The PetscLog events of the DEM phases, registered once per process.
-#include <petsclog.h>
+#include "sys/LogEvents.h"
 
 namespace dem {
 
@@ -9,16 +9,6 @@ struct DemEvents {
 };
 const DemEvents &demEvents();
 
-// An event open for one scope.
-class EventScope {
-public:
-  explicit EventScope(PetscLogEvent e) : e_(e) { PetscLogEventBegin(e_, 0, 0, 0, 0); }
-  ~EventScope() { PetscLogEventEnd(e_, 0, 0, 0, 0); }
-  EventScope(const EventScope &) = delete;
-  EventScope &operator=(const EventScope &) = delete;
-
-private:
-  PetscLogEvent e_;
-};
+using EventScope = sys::EventScope;
 
 } // namespace dem

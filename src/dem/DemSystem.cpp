@@ -12,13 +12,11 @@ namespace dem {
 const DemEvents &demEvents() {
   static DemEvents ev = [] {
     DemEvents e;
-    PetscClassId cid;
-    DEM_CHECK(PetscClassIdRegister("DEM", &cid));
-    DEM_CHECK(PetscLogEventRegister("DEMForces", cid, &e.forces));
-    DEM_CHECK(PetscLogEventRegister("DEMIntegrate", cid, &e.integrate));
-    DEM_CHECK(PetscLogEventRegister("DEMMigrate", cid, &e.migrate));
-    DEM_CHECK(PetscLogEventRegister("DEMHalo", cid, &e.halo));
-    DEM_CHECK(PetscLogEventRegister("DEMNeighbour", cid, &e.neighbour));
+    DEM_CHECK(sys::registerEvents("DEM", {{"DEMForces", &e.forces},
+                                          {"DEMIntegrate", &e.integrate},
+                                          {"DEMMigrate", &e.migrate},
+                                          {"DEMHalo", &e.halo},
+                                          {"DEMNeighbour", &e.neighbour}}));
     return e;
   }();
   return ev;

@@ -5,6 +5,7 @@
 #include "fvm/FlowEvents.h"
 #include "fvm/FlowSolver.h"
 #include "fvm/Slots.h"
+#include "sys/LogEvents.h"
 #include "sys/PetscError.h"
 #include "sys/PetscShims.h"
 #include <algorithm>
@@ -19,12 +20,10 @@ PetscErrorCode flowEvents(const FlowEvents **events) {
   static bool registered = false; // after PetscInitialize, at the first solver
   PetscFunctionBeginUser;
   if (!registered) {
-    PetscClassId id;
-    PetscCall(PetscClassIdRegister("fibreperm flow", &id));
-    PetscCall(PetscLogEventRegister("FlowAssemble", id, &e.assemble));
-    PetscCall(PetscLogEventRegister("FlowCreateMatrix", id, &e.create));
-    PetscCall(PetscLogEventRegister("FlowSchurUpdate", id, &e.schur));
-    PetscCall(PetscLogEventRegister("FlowDarcyStart", id, &e.darcy));
+    PetscCall(sys::registerEvents("fibreperm flow", {{"FlowAssemble", &e.assemble},
+                                                     {"FlowCreateMatrix", &e.create},
+                                                     {"FlowSchurUpdate", &e.schur},
+                                                     {"FlowDarcyStart", &e.darcy}}));
     registered = true;
   }
   *events = &e;
